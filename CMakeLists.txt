@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(stickslip VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STICKSLIP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STICKSLIP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(STICKSLIP_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+
+add_compile_options(-Wall -Wextra)
+if(STICKSLIP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(GSL 2.7 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(OpenMP REQUIRED)
+
+# Code version recorded in every output file.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE STICKSLIP_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT STICKSLIP_GIT_DESCRIBE)
+  set(STICKSLIP_GIT_DESCRIBE "unknown")
+endif()
+set(STICKSLIP_VERSION_STRING "${PROJECT_VERSION}+${STICKSLIP_GIT_DESCRIBE}")
+
+add_subdirectory(common)
+add_subdirectory(contact)
+add_subdirectory(collision)
+add_subdirectory(bulk)
+add_subdirectory(app)
+
+if(STICKSLIP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(STICKSLIP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

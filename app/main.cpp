@@ -1,0 +1,104 @@
+// stickslip: LSD contact mechanics of granular spheres. Subcommands: impact, (table, bed later).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "contact/lsd_parameters.hpp"
+#include "stickslip/version.hpp"
+
+namespace {
+
+std::string join_command(int argc, char** argv) {
+  std::ostringstream s;
+  for (int i = 0; i < argc; ++i) {
+    if (i) s << ' ';
+    const std::string a = argv[i];
+    if (a.find_first_of(" \t\"'$") != std::string::npos)
+      s << '\'' << a << '\'';
+    else
+      s << a;
+  }
+  return s.str();
+}
+
+// Options of the LSD law shared by the subcommands.
+struct LawOptions {
+  stickslip::contact::LsdParameters law;
+  std::string end_rule = "overlap";
+  double gamma_n = -1.0;  // < 0: not given, use e_n
+
+  void add(CLI::App* cmd) {
+    cmd->add_option("--kappa", law.kappa, "k_t/k_n")->capture_default_str();
+    cmd->add_option("--mu", law.mu, "Coulomb friction coefficient")->capture_default_str();
+    cmd->add_option("--en", law.e_n, "target normal restitution e_n (calibrates gamma_n per contact m_eff)")
+        ->capture_default_str();
+    cmd->add_option("--gamma-n", gamma_n,
+                    "normal damping per unit effective mass (LAMMPS convention; overrides --en)");
+    cmd->add_option("--gamma-t-ratio", law.gamma_t_ratio, "gamma_t/gamma_n")->capture_default_str();
+    cmd->add_option("--end", end_rule, "contact-end rule: overlap | force")->capture_default_str();
+    cmd->add_option("--kn", law.k_n, "normal stiffness k_n [m g/d]")->capture_default_str();
+  }
+  stickslip::contact::LsdParameters resolve() const {
+    auto p = law;
+    p.end_rule = stickslip::contact::end_rule_from_string(end_rule);
+    if (gamma_n >= 0.0) {
+      p.damping_input = stickslip::contact::DampingInput::gamma_per_unit_mass;
+      p.gamma_n = gamma_n;
+    }
+    return p;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace stickslip;
+  CLI::App app{"stickslip — linear spring–dashpot contact mechanics of granular spheres.\n"
+               "Without a subcommand: the default job (a small e_n, beta table for the paper's kappa)."};
+  app.set_version_flag("--version", std::string(kVersion));
+  const app::Invocation inv{join_command(argc, argv)};
+
+  // impact
+  auto* impact = app.add_subcommand("impact", "one binary impact; prints a JSON object");
+  LawOptions impact_law;
+  impact_law.add(impact);
+  std::string contact_name = "pair", integrator_name = "reference";
+  collision::ImpactSetup setup;
+  collision::IntegratorSettings settings;
+  impact->add_option("--angle", setup.angle_deg, "impact angle gamma in degrees, 0 = head-on")->capture_default_str();
+  impact->add_option("--contact", contact_name, "pair | wall")->capture_default_str();
+  impact->add_option("--speed", setup.speed, "pre-collision contact-point speed |G|")->capture_default_str();
+  impact->add_option("--integrator", integrator_name, "reference | cvode | cvode-adams | cvode-bdf | verlet")
+      ->capture_default_str();
+  impact->add_option("--steps-per-tc", settings.steps_per_tc, "verlet: dt = t_c/N")->capture_default_str();
+  impact->add_option("--phase", settings.phase, "verlet: first touch at this fraction of a step")->capture_default_str();
+  impact->add_option("--rtol", settings.rtol, "cvode relative tolerance")->capture_default_str();
+  std::vector<double> spin_i, spin_j;
+  impact->add_option("--spin-i", spin_i, "initial spin of i (3 numbers)")->expected(3);
+  impact->add_option("--spin-j", spin_j, "initial spin of j (3 numbers)")->expected(3);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (impact->parsed()) {
+      setup.law = impact_law.resolve();
+      setup.contact = contact::contact_kind_from_string(contact_name);
+      settings.integrator = collision::integrator_from_string(integrator_name);
+      if (!spin_i.empty()) setup.spin_i = {spin_i[0], spin_i[1], spin_i[2]};
+      if (!spin_j.empty()) setup.spin_j = {spin_j[0], spin_j[1], spin_j[2]};
+      return app::run_impact(inv, setup, settings);
+    }
+    return app::run_default(inv);
+  } catch (const contact::ParameterError& e) {
+    std::cerr << "stickslip: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "stickslip: error: " << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,207 @@
+#include "collision/impact.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "collision/integrators.hpp"
+
+namespace stickslip::collision {
+
+using contact::ContactKind;
+using contact::ParameterError;
+
+std::string_view to_string(Integrator i) {
+  switch (i) {
+    case Integrator::reference: return "reference";
+    case Integrator::cvode_adams: return "cvode-adams";
+    case Integrator::cvode_bdf: return "cvode-bdf";
+    case Integrator::verlet: return "verlet";
+  }
+  return "?";
+}
+
+Integrator integrator_from_string(std::string_view s) {
+  if (s == "reference") return Integrator::reference;
+  if (s == "cvode" || s == "cvode-bdf") return Integrator::cvode_bdf;
+  if (s == "cvode-adams") return Integrator::cvode_adams;
+  if (s == "verlet") return Integrator::verlet;
+  throw ParameterError("integrator", std::string(s), "reference | cvode | cvode-bdf | cvode-adams | verlet");
+}
+
+std::string_view to_string(Regime r) {
+  switch (r) {
+    case Regime::gross_sliding: return "gross_sliding";
+    case Regime::stick_slip: return "stick_slip";
+    case Regime::sticking: return "sticking";
+  }
+  return "?";
+}
+
+void validate(const ImpactSetup& s) {
+  contact::validate(s.law);
+  if (!std::isfinite(s.angle_deg) || s.angle_deg < 0 || s.angle_deg >= 90)
+    throw ParameterError("angle", s.angle_deg, "[0, 90) degrees");
+  if (!std::isfinite(s.speed) || s.speed <= 0) throw ParameterError("speed", s.speed, "finite, > 0");
+  for (const Vec3* w : {&s.spin_i, &s.spin_j})
+    if (!isfinite(*w)) throw ParameterError("spin", "non-finite", "finite components");
+}
+
+void validate(const IntegratorSettings& s) {
+  if (s.integrator == Integrator::verlet) {
+    if (!std::isfinite(s.steps_per_tc) || s.steps_per_tc < 1 || s.steps_per_tc > 1e7)
+      throw ParameterError("steps_per_tc", s.steps_per_tc, "[1, 1e7]");
+    if (!std::isfinite(s.phase) || s.phase < 0 || s.phase >= 1)
+      throw ParameterError("phase", s.phase, "[0, 1)");
+  }
+  if (s.integrator == Integrator::cvode_adams || s.integrator == Integrator::cvode_bdf) {
+    if (!std::isfinite(s.rtol) || s.rtol < 1e-14 || s.rtol > 1e-1) throw ParameterError("rtol", s.rtol, "[1e-14, 0.1]");
+    if (!std::isfinite(s.atol_scale) || s.atol_scale <= 0 || s.atol_scale > 1e-1)
+      throw ParameterError("atol_scale", s.atol_scale, "(0, 0.1]");
+  }
+}
+
+BodyState initial_state(const ImpactSetup& s) {
+  const double gamma = s.angle_deg * std::numbers::pi / 180.0;
+  const Vec3 n{1, 0, 0}, k{0, 1, 0};
+  const double R = 0.5 * s.law.diameter;
+  const bool pair = s.contact == ContactKind::pair;
+  const Vec3 spin_j = pair ? s.spin_j : Vec3{};
+  // Desired contact-point relative velocity G = v_n n̂ + v_s k̂; the translational tangential part
+  // makes up what the spins do not: v_t = v_s − (R ω_i + R ω_j) × n̂ (tangential part of it).
+  const Vec3 G = s.speed * (std::cos(gamma) * n + std::sin(gamma) * k);
+  Vec3 spin_slip = cross(R * s.spin_i + (pair ? R : 0.0) * spin_j, n);
+  const Vec3 v_rel = G - spin_slip;
+  BodyState b;
+  b.omega_i = s.spin_i;
+  b.omega_j = spin_j;
+  if (pair) {
+    b.v_i = 0.5 * v_rel;  // centre-of-mass frame
+    b.v_j = -0.5 * v_rel;
+  } else {
+    b.v_i = v_rel;  // wall at rest
+  }
+  return b;
+}
+
+double walton_beta(double mu, double e_n, double angle_deg) {
+  const double gamma = angle_deg * std::numbers::pi / 180.0;
+  return -1.0 + 3.5 * mu * (1.0 + e_n) / std::tan(gamma);
+}
+
+double sticking_beta(double kappa, double e_n) {
+  const double l = std::log(e_n);
+  return -std::cos(std::sqrt(3.5 * kappa * (std::numbers::pi * std::numbers::pi + l * l)));
+}
+
+void log_phase(std::vector<ContactPhase>& phases, double t0, double t1, bool sliding) {
+  if (t1 <= t0 && !phases.empty()) return;  // zero-length: nothing to log
+  if (!phases.empty() && phases.back().sliding == sliding) {
+    phases.back().t_end = t1;
+    return;
+  }
+  phases.push_back({t0, t1, sliding});
+}
+
+Regime classify_regime(const ImpactResult& r) {
+  int slides = 0;
+  const ContactPhase* slide = nullptr;
+  const ContactPhase* last = nullptr;
+  for (const auto& p : r.phases) {
+    if (p.t_start >= r.repulsive_end && last) break;
+    last = &p;
+    if (p.sliding) {
+      ++slides;
+      slide = &p;
+    }
+  }
+  if (slides == 0) return Regime::sticking;
+  const bool terminal = last->sliding;
+  if (slides == 1 && terminal) {
+    const bool before_reversal = !r.slip_reversed || slide->t_start < r.slip_reversal_time;
+    if (!before_reversal) return Regime::sticking;
+    if (slide->t_start <= 0.1 * r.repulsive_end) return Regime::gross_sliding;
+  }
+  return Regime::stick_slip;
+}
+
+namespace {
+struct Frame {
+  Vec3 n{1, 0, 0}, k{0, 1, 0};
+};
+
+Vec3 slip_velocity(const ImpactSetup& s, const BodyState& b) {
+  const Frame f;
+  const double R = 0.5 * s.law.diameter;
+  const bool pair = s.contact == ContactKind::pair;
+  const Vec3 v = b.v_i - b.v_j;
+  return v - dot(v, f.n) * f.n + cross(R * b.omega_i + (pair ? R : 0.0) * b.omega_j, f.n);
+}
+}  // namespace
+
+void measure_outcome(ImpactResult& r) {
+  const Frame f;
+  const ImpactSetup& s = r.setup;
+  const bool pair = s.contact == ContactKind::pair;
+  const double m = s.law.mass, R = 0.5 * s.law.diameter;
+  const double inertia = contact::kInertiaFactor * m * R * R;  // I = m d²/10
+  const Vec3 vs0 = slip_velocity(s, r.pre), vs1 = slip_velocity(s, r.post);
+  const double vn0 = dot(r.pre.v_i - r.pre.v_j, f.n), vn1 = dot(r.post.v_i - r.post.v_j, f.n);
+  r.e_n = -vn1 / vn0;
+  const double slip = norm(vs0);
+  r.beta = slip > 0 ? -dot(vs1, vs0) / (slip * slip) : -1.0;  // γ = 0: no slip, β undefined → smooth
+
+  auto kinetic = [&](const BodyState& b, double& tr, double& rot) {
+    tr = 0.5 * m * norm2(b.v_i) + (pair ? 0.5 * m * norm2(b.v_j) : 0.0);
+    rot = 0.5 * inertia * norm2(b.omega_i) + (pair ? 0.5 * inertia * norm2(b.omega_j) : 0.0);
+  };
+  double tr0, rot0, tr1, rot1;
+  kinetic(r.pre, tr0, rot0);
+  kinetic(r.post, tr1, rot1);
+  const double unit = m * s.speed * s.speed;  // energies in units of m|G|²
+  EnergyTerms& e = r.energy;
+  e.delta_translational = (tr1 - tr0) / unit;
+  e.delta_rotational = (rot1 - rot0) / unit;
+  e.delta_total = e.delta_translational + e.delta_rotational;
+  // Eqs. (1)–(3), normalised: g = v_s/|G| (= n̂ × G up to a rotation by 90° about n̂, same norm),
+  // Ω_ij = R(ω_i + ω_j)/|G|. E_exch = η₂ |Ω_ij · (n̂ × g)|, η₂ = ½(1+β) Î/(1+Î).
+  const double I_hat = contact::kInertiaFactor;
+  const double eta2 = 0.5 * (1.0 + r.beta) * I_hat / (1.0 + I_hat);
+  const Vec3 g = vs0 / s.speed;
+  const Vec3 Omega = (R / s.speed) * (r.pre.omega_i + (pair ? r.pre.omega_j : Vec3{}));
+  e.exchange = eta2 * std::abs(dot(Omega, cross(f.n, g)));
+  e.theta = e.delta_total != 0.0 ? e.exchange / std::abs(e.delta_total) : 0.0;
+  const double gn = vn0 / s.speed;
+  e.delta_total_formula = pair ? -0.25 * (1 - r.e_n * r.e_n) * gn * gn -
+                                     I_hat / (1 + I_hat) * 0.25 * (1 - r.beta * r.beta) * norm2(g)
+                               : 0.0;
+}
+
+ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& settings) {
+  validate(setup);
+  validate(settings);
+  const auto t0 = std::chrono::steady_clock::now();
+  ImpactResult r;
+  r.setup = setup;
+  r.settings = settings;
+  r.pre = initial_state(setup);
+  const auto ts = contact::timescales(setup.law, setup.contact);
+  r.nominal_tc = ts.contact_duration(setup.law.end_rule);
+  switch (settings.integrator) {
+    case Integrator::verlet: integrate_verlet(r); break;
+    case Integrator::reference: integrate_reference(r); break;
+    case Integrator::cvode_adams:
+    case Integrator::cvode_bdf: integrate_cvode(r); break;
+  }
+  r.contact_duration_over_tc = r.contact_duration / r.nominal_tc;
+  double sliding = 0;
+  for (const auto& p : r.phases)
+    if (p.sliding) sliding += p.t_end - p.t_start;
+  r.sliding_fraction = r.contact_duration > 0 ? sliding / r.contact_duration : 0.0;
+  r.regime = classify_regime(r);
+  measure_outcome(r);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace stickslip::collision

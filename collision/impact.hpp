@@ -1,0 +1,109 @@
+#pragma once
+// One binary collision (particle–particle or particle–wall) from first touch to separation.
+//
+// The impact is solved in the small-overlap limit: the contact normal n̂ is frozen at first
+// touch (exact as δ/d → 0, i.e. k_n → ∞), so the outcome does not depend on k_n or impact speed.
+// Frame: n̂ = +x (from i towards j or the wall), the pre-collision slip along k̂ = +y.
+#include <string>
+#include <vector>
+
+#include "contact/lsd_parameters.hpp"
+#include "contact/vec3.hpp"
+
+namespace stickslip::collision {
+
+enum class Integrator { reference, cvode_adams, cvode_bdf, verlet };
+std::string_view to_string(Integrator i);
+Integrator integrator_from_string(std::string_view s);  // throws contact::ParameterError
+
+struct ImpactSetup {
+  contact::LsdParameters law;
+  contact::ContactKind contact = contact::ContactKind::pair;
+  double angle_deg = 30.0;     // impact angle γ: tan γ = |v_s|/v_n of the contact point, 0 = head-on
+  double speed = 1.0;          // |G|, magnitude of the pre-collision contact-point relative velocity
+  Vec3 spin_i;                 // initial spins; translational tangential velocity adjusts so that
+  Vec3 spin_j;                 //   the contact-point slip still has angle γ (ignored for a wall's j)
+};
+
+void validate(const ImpactSetup& s);  // throws contact::ParameterError
+
+struct IntegratorSettings {
+  Integrator integrator = Integrator::reference;
+  double steps_per_tc = 100.0;  // verlet: dt = t_c / steps_per_tc
+  double phase = 0.0;           // verlet: first touch at fraction `phase` of a step, in [0, 1)
+  double rtol = 1e-10;          // cvode
+  double atol_scale = 1e-12;    // cvode: absolute tolerance relative to the state's scale
+};
+
+void validate(const IntegratorSettings& s);  // throws contact::ParameterError
+
+enum class Regime { gross_sliding, stick_slip, sticking };
+std::string_view to_string(Regime r);
+
+// Kinematic state of the two bodies (j unused for a wall, which does not move in this frame).
+struct BodyState {
+  Vec3 v_i, v_j, omega_i, omega_j;
+};
+
+// Energy terms of the paper's eqs. (1)–(3), in units of m|G|² (speeds scaled by |G|, spins by 2|G|/d).
+struct EnergyTerms {
+  double delta_translational = 0.0;  // measured post − pre, both bodies
+  double delta_rotational = 0.0;     // measured post − pre
+  double delta_total = 0.0;          // ΔE (post − pre, ≤ 0)
+  double exchange = 0.0;             // E_exch = η₂ |Ω_ij · (n̂ × G)|, zero without pre-collision spin
+  double theta = 0.0;                // Θ = E_exch / |ΔE|  (0 when ΔE = 0)
+  double delta_total_formula = 0.0;  // eq. (3) from the pre-collision state, e_n and β (pair only)
+};
+
+// One stretch of contact time in which the Coulomb cap is active (sliding) or not (sticking).
+struct ContactPhase {
+  double t_start = 0.0, t_end = 0.0;
+  bool sliding = false;
+};
+
+struct ImpactResult {
+  ImpactSetup setup;
+  IntegratorSettings settings;
+  double e_n = 0.0;
+  double beta = 0.0;
+  Regime regime = Regime::gross_sliding;
+  double sliding_fraction = 0.0;          // fraction of contact time with the Coulomb cap active
+  double contact_duration = 0.0;
+  double contact_duration_over_tc = 0.0;  // t_c of the end rule's frictionless closed form
+  double nominal_tc = 0.0;
+  BodyState pre, post;
+  std::vector<ContactPhase> phases;   // in time order, covering the contact
+  double repulsive_end = 0.0;         // time F_n turns attractive (overlap rule) or the contact ends
+  bool slip_reversed = false;         // v_s·k̂ < 0 at some time in contact
+  double slip_reversal_time = 0.0;    // first such time
+  EnergyTerms energy;
+  long steps = 0;            // integrator steps (verlet) or internal steps (cvode) or phases (reference)
+  long rhs_evaluations = 0;  // contact-law evaluations
+  double wall_seconds = 0.0;
+};
+
+// Pre-collision state of the impact in the contact frame.
+BodyState initial_state(const ImpactSetup& s);
+
+ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& settings);
+
+// Closed forms of DESIGN.md, for tests and for the tables' annotations.
+double walton_beta(double mu, double e_n, double angle_deg);      // −1 + (7/2) μ (1 + e_n) cot γ
+double sticking_beta(double kappa, double e_n);                   // −cos(√((7κ/2)(π² + ln² e_n)))
+
+// Regime from the phase log over the repulsive part of the contact (README "Regimes"):
+//   gross_sliding: after the initial loading of the tangential spring (at most 10% of the
+//     repulsive part), one slide, begun before the slip reversed, to the end of the repulsive part
+//     — the collision is then on the Walton line up to that loading impulse;
+//   sticking: no slide, or one terminal slide begun after the slip reversed (the unloading spring);
+//   stick_slip: everything else. The attractive tail of the overlap rule
+// (after F_n changes sign the cap restarts from zero and the history resets) does not count.
+Regime classify_regime(const ImpactResult& r);
+
+// Appends [t0, t1] with the given state to the phase log, merging with the last phase if equal.
+void log_phase(std::vector<ContactPhase>& phases, double t0, double t1, bool sliding);
+
+// Fills the energy terms and β / e_n from pre and post states (shared by all integrators).
+void measure_outcome(ImpactResult& r);
+
+}  // namespace stickslip::collision
