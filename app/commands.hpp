@@ -3,6 +3,7 @@
 #include <string>
 
 #include "collision/impact.hpp"
+#include "collision/table.hpp"
 
 namespace stickslip::app {
 
@@ -13,6 +14,10 @@ struct Invocation {
 
 // `stickslip impact`: one impact, JSON on stdout.
 int run_impact(const Invocation& inv, const collision::ImpactSetup& setup, const collision::IntegratorSettings& settings);
+
+// `stickslip table`: a sweep written as CSV (and the regime boundaries as a second CSV).
+int run_table(const Invocation& inv, const collision::TableGrid& grid, const std::string& out_path,
+              const std::string& boundaries_path);
 
 // `stickslip` with no subcommand: the built-in default job, a small e_n, β table for the paper's κ.
 int run_default(const Invocation& inv);

@@ -78,6 +78,35 @@ int main(int argc, char** argv) {
   impact->add_option("--spin-i", spin_i, "initial spin of i (3 numbers)")->expected(3);
   impact->add_option("--spin-j", spin_j, "initial spin of j (3 numbers)")->expected(3);
 
+  // table
+  auto* table = app.add_subcommand("table", "sweep a parameter grid of impacts; writes CSV");
+  collision::TableGrid grid;
+  bool paper = false;
+  std::vector<std::string> table_rules{"overlap"}, table_contacts{"pair"};
+  std::string table_integrator = "reference", table_out, table_boundaries, distribution = "flux";
+  std::vector<double> angle_range;
+  table->add_flag("--paper", paper, "the paper's grid (kappa, mu, e_n, angles, pair and wall); other lists override");
+  table->add_option("--kappa", grid.kappa, "list of k_t/k_n");
+  table->add_option("--mu", grid.mu, "list of friction coefficients");
+  table->add_option("--en", grid.e_n, "list of target e_n");
+  table->add_option("--angles", grid.angles_deg, "list of impact angles in degrees");
+  table->add_option("--angle-range", angle_range, "start stop step (degrees), instead of --angles")->expected(3);
+  table->add_option("--end", table_rules, "list of end rules: overlap force")->capture_default_str();
+  table->add_option("--contact", table_contacts, "list: pair wall")->capture_default_str();
+  table->add_option("--integrator", table_integrator, "reference | cvode | cvode-adams | cvode-bdf | verlet")
+      ->capture_default_str();
+  table->add_option("--steps-per-tc", grid.integrator.steps_per_tc, "verlet: dt = t_c/N")->capture_default_str();
+  table->add_option("--phases", grid.verlet_phases, "verlet: first-touch phases averaged")->capture_default_str();
+  table->add_option("--rtol", grid.integrator.rtol, "cvode relative tolerance")->capture_default_str();
+  table->add_option("--gamma-t-ratio", grid.gamma_t_ratio, "gamma_t/gamma_n")->capture_default_str();
+  table->add_option("--refine-step", grid.refine_step_deg, "angle step near regime boundaries (0: none)")
+      ->capture_default_str();
+  table->add_option("--refine-window", grid.refine_window_deg, "half-width of the refined window")->capture_default_str();
+  table->add_option("--distribution", distribution, "impact-angle distribution for regime fractions: flux | uniform")
+      ->capture_default_str();
+  table->add_option("--out", table_out, "output CSV")->required();
+  table->add_option("--boundaries", table_boundaries, "also write regime boundaries and fractions to this CSV");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,6 +121,28 @@ int main(int argc, char** argv) {
       if (!spin_i.empty()) setup.spin_i = {spin_i[0], spin_i[1], spin_i[2]};
       if (!spin_j.empty()) setup.spin_j = {spin_j[0], spin_j[1], spin_j[2]};
       return app::run_impact(inv, setup, settings);
+    }
+    if (table->parsed()) {
+      if (paper) {
+        const auto p = collision::paper_grid();
+        if (grid.kappa.empty()) grid.kappa = p.kappa;
+        if (grid.mu.empty()) grid.mu = p.mu;
+        if (grid.e_n.empty()) grid.e_n = p.e_n;
+        if (grid.angles_deg.empty() && angle_range.empty()) grid.angles_deg = p.angles_deg;
+        if (table->count("--contact") == 0) table_contacts = {"pair", "wall"};
+      }
+      if (!angle_range.empty()) {
+        if (!(angle_range[2] > 0) || !(angle_range[1] >= angle_range[0]))
+          throw contact::ParameterError("angle_range", "start stop step", "step > 0, stop >= start");
+        for (double a = angle_range[0]; a <= angle_range[1] + 1e-9; a += angle_range[2]) grid.angles_deg.push_back(a);
+      }
+      grid.end_rules.clear();
+      for (const auto& r : table_rules) grid.end_rules.push_back(contact::end_rule_from_string(r));
+      grid.contacts.clear();
+      for (const auto& c : table_contacts) grid.contacts.push_back(contact::contact_kind_from_string(c));
+      grid.integrator.integrator = collision::integrator_from_string(table_integrator);
+      grid.distribution = collision::angle_distribution_from_string(distribution);
+      return app::run_table(inv, grid, table_out, table_boundaries);
     }
     return app::run_default(inv);
   } catch (const contact::ParameterError& e) {

@@ -1,0 +1,28 @@
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/output_file.hpp"
+#include "stickslip/version.hpp"
+
+namespace stickslip::app {
+
+int run_table(const Invocation& inv, const collision::TableGrid& grid, const std::string& out_path,
+              const std::string& boundaries_path) {
+  collision::validate(grid);
+  if (out_path.empty()) throw contact::ParameterError("out", "(missing)", "a CSV file path");
+  const auto progress = [](long done, long total) {
+    std::fprintf(stderr, "\rstickslip table: %ld/%ld series", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+  const auto table = collision::compute_table(grid, progress);
+  const collision::TableMetadata meta{inv.command_line, kVersion};
+  write_atomically(out_path, [&](std::ostream& o) { collision::write_table_csv(o, table, meta); });
+  if (!boundaries_path.empty())
+    write_atomically(boundaries_path, [&](std::ostream& o) { collision::write_series_csv(o, table, meta); });
+  std::fprintf(stderr, "stickslip table: %zu rows, %ld impacts in %.2f s -> %s\n", table.rows.size(), table.impacts,
+               table.wall_seconds, out_path.c_str());
+  return 0;
+}
+
+}  // namespace stickslip::app
