@@ -25,15 +25,6 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(OpenMP REQUIRED)
 
-# Code version recorded in every output file.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE STICKSLIP_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT STICKSLIP_GIT_DESCRIBE)
-  set(STICKSLIP_GIT_DESCRIBE "unknown")
-endif()
-set(STICKSLIP_VERSION_STRING "${PROJECT_VERSION}+${STICKSLIP_GIT_DESCRIBE}")
 
 add_subdirectory(common)
 add_subdirectory(contact)
