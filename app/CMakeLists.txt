@@ -1,3 +1,4 @@
 # The stickslip executable: CLI parsing (main.cpp) and one file per subcommand.
-add_executable(stickslip main.cpp impact_command.cpp table_command.cpp)
+add_executable(stickslip main.cpp impact_command.cpp table_command.cpp precision_command.cpp)
 target_link_libraries(stickslip PRIVATE stickslip_collision CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(stickslip PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -19,6 +19,9 @@ int run_impact(const Invocation& inv, const collision::ImpactSetup& setup, const
 int run_table(const Invocation& inv, const collision::TableGrid& grid, const std::string& out_path,
               const std::string& boundaries_path);
 
+// `stickslip precision`: error against run time on hard cases; DIR/precision.csv and .png.
+int run_precision(const Invocation& inv, const std::string& out_dir, bool plot);
+
 // `stickslip` with no subcommand: the built-in default job, a small e_n, β table for the paper's κ.
 int run_default(const Invocation& inv);
 

@@ -107,6 +107,13 @@ int main(int argc, char** argv) {
   table->add_option("--out", table_out, "output CSV")->required();
   table->add_option("--boundaries", table_boundaries, "also write regime boundaries and fractions to this CSV");
 
+  // precision
+  auto* precision = app.add_subcommand("precision", "error against run time of verlet and cvode on hard cases");
+  std::string precision_out = "bench/precision";
+  bool no_plot = false;
+  precision->add_option("--out", precision_out, "output directory")->capture_default_str();
+  precision->add_flag("--no-plot", no_plot, "skip the PNG (needs python3-matplotlib)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -144,6 +151,7 @@ int main(int argc, char** argv) {
       grid.distribution = collision::angle_distribution_from_string(distribution);
       return app::run_table(inv, grid, table_out, table_boundaries);
     }
+    if (precision->parsed()) return app::run_precision(inv, precision_out, !no_plot);
     return app::run_default(inv);
   } catch (const contact::ParameterError& e) {
     std::cerr << "stickslip: error: " << e.what() << '\n';

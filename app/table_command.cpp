@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 
@@ -11,9 +13,18 @@ int run_table(const Invocation& inv, const collision::TableGrid& grid, const std
               const std::string& boundaries_path) {
   collision::validate(grid);
   if (out_path.empty()) throw contact::ParameterError("out", "(missing)", "a CSV file path");
-  const auto progress = [](long done, long total) {
-    std::fprintf(stderr, "\rstickslip table: %ld/%ld series", done, total);
-    if (done == total) std::fprintf(stderr, "\n");
+  // Progress on stderr: a live counter on a terminal, a line per 10% otherwise.
+  const bool tty = isatty(fileno(stderr));
+  long last_decile = -1;
+  const auto progress = [&](long done, long total) {
+    const long decile = 10 * done / total;
+    if (tty) {
+      std::fprintf(stderr, "\rstickslip table: %ld/%ld series", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    } else if (decile != last_decile) {
+      std::fprintf(stderr, "stickslip table: %ld/%ld series\n", done, total);
+    }
+    last_decile = decile;
   };
   const auto table = collision::compute_table(grid, progress);
   const collision::TableMetadata meta{inv.command_line, kVersion};

@@ -1,0 +1,136 @@
+// `stickslip precision`: error against wall time per impact for verlet (N = 10 … 1e5 steps per t_c,
+// averaged over first-touch phases) and cvode (Adams, BDF; rtol 1e-3 … 1e-12), on hard cases,
+// against the reference solver.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/output_file.hpp"
+#include "stickslip/version.hpp"
+
+namespace stickslip::app {
+
+namespace {
+using namespace collision;
+
+struct Case {
+  std::string name;
+  ImpactSetup setup;
+};
+
+ImpactSetup make(double kappa, double mu, double angle) {
+  ImpactSetup s;
+  s.law.kappa = kappa;
+  s.law.mu = mu;
+  s.law.e_n = 0.95;
+  s.angle_deg = angle;
+  return s;
+}
+
+// Lower edge of the gross-sliding branch of (κ, μ), by bisection on the reference regime.
+double gross_sliding_onset(double kappa, double mu) {
+  double lo = 1, hi = 89.9;
+  auto gross = [&](double a) { return solve_impact(make(kappa, mu, a), {}).regime == Regime::gross_sliding; };
+  if (gross(lo) || !gross(hi)) return 60.0;
+  while (hi - lo > 1e-10) {
+    const double mid = 0.5 * (lo + hi);
+    (gross(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+struct Point {
+  std::string case_name, integrator;
+  double setting;  // steps per t_c or rtol
+  double beta_err_mean, beta_err_max, en_err_mean, beta_mean_err, seconds_per_impact, rhs_per_impact;
+};
+
+Point measure(const Case& c, const ImpactResult& ref, IntegratorSettings is, int phases, double setting) {
+  Point p{c.name, std::string(to_string(is.integrator)), setting, 0, 0, 0, 0, 0, 0};
+  double beta_sum = 0;
+  long impacts = 0, rhs = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  double elapsed = 0;
+  int rounds = 0;
+  do {  // repeat until the timing is ≥ 50 ms
+    for (int k = 0; k < phases; ++k) {
+      is.phase = (k + 0.5) / phases;
+      const auto r = solve_impact(c.setup, is);
+      if (rounds == 0) {
+        const double db = std::abs(r.beta - ref.beta);
+        p.beta_err_mean += db / phases;
+        p.beta_err_max = std::max(p.beta_err_max, db);
+        p.en_err_mean += std::abs(r.e_n - ref.e_n) / phases;
+        beta_sum += r.beta;
+      }
+      ++impacts;
+      rhs += r.rhs_evaluations;
+    }
+    ++rounds;
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } while (elapsed < 0.05);
+  p.beta_mean_err = std::abs(beta_sum / phases - ref.beta);
+  p.seconds_per_impact = elapsed / impacts;
+  p.rhs_per_impact = static_cast<double>(rhs) / impacts;
+  return p;
+}
+}  // namespace
+
+int run_precision(const Invocation& inv, const std::string& out_dir, bool plot) {
+  if (out_dir.empty()) throw contact::ParameterError("out", "(missing)", "a directory");
+  std::filesystem::create_directories(out_dir);
+  const double onset = gross_sliding_onset(2.0 / 7.0, 0.5);
+  const std::vector<Case> cases{{"kappa0.75_mu10_gamma1", make(0.75, 10, 1)},
+                                {"kappa2/7_mu0.5_gamma_onset_of_gross_sliding", make(2.0 / 7.0, 0.5, onset)},
+                                {"kappa2/7_mu0.5_gamma89", make(2.0 / 7.0, 0.5, 89)}};
+  std::vector<Point> points;
+  const int phases = 16;
+  for (const auto& c : cases) {
+    const auto ref = solve_impact(c.setup, {});
+    std::fprintf(stderr, "precision: %s (gamma = %.9f deg, beta_ref = %.12f)\n", c.name.c_str(), c.setup.angle_deg, ref.beta);
+    for (double n : {10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5}) {
+      IntegratorSettings is;
+      is.integrator = Integrator::verlet;
+      is.steps_per_tc = n;
+      points.push_back(measure(c, ref, is, phases, n));
+    }
+    for (auto integ : {Integrator::cvode_adams, Integrator::cvode_bdf})
+      for (int e = 3; e <= 12; ++e) {
+        IntegratorSettings is;
+        is.integrator = integ;
+        is.rtol = std::pow(10.0, -e);
+        points.push_back(measure(c, ref, is, 1, is.rtol));
+      }
+  }
+  const auto csv = std::filesystem::path(out_dir) / "precision.csv";
+  write_atomically(csv, [&](std::ostream& o) {
+    o << "# stickslip precision report\n# code_version: " << kVersion << "\n# command: " << inv.command_line << "\n";
+    o << "# reference: event-located closed-form solver (error ~1e-12); e_n target 0.95, overlap rule, pair, gamma_t = 0\n";
+    o << "# verlet: errors over " << phases << " first-touch phases (mean, max) and of the phase-mean beta; cvode: one run\n";
+    o << "# seconds_per_impact: wall time on this machine (noisy, shared); rhs_per_impact: contact-law evaluations\n";
+    o << "case,integrator,setting,beta_err_mean,beta_err_max,beta_phase_mean_err,e_n_err_mean,seconds_per_impact,"
+         "rhs_per_impact\n";
+    char buf[512];
+    for (const auto& p : points) {
+      std::snprintf(buf, sizeof buf, "%s,%s,%.6g,%.4e,%.4e,%.4e,%.4e,%.4e,%.1f\n", p.case_name.c_str(),
+                    p.integrator.c_str(), p.setting, p.beta_err_mean, p.beta_err_max, p.beta_mean_err, p.en_err_mean,
+                    p.seconds_per_impact, p.rhs_per_impact);
+      o << buf;
+    }
+  });
+  std::fprintf(stderr, "precision: wrote %s\n", csv.string().c_str());
+  if (plot) {
+    const std::string cmd = "python3 scripts/plot_precision.py '" + csv.string() + "' '" +
+                            (std::filesystem::path(out_dir) / "precision.png").string() + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "precision: warning: plot failed (%s)\n", cmd.c_str());
+  }
+  return 0;
+}
+
+}  // namespace stickslip::app
