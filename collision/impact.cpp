@@ -118,8 +118,8 @@ Regime classify_regime(const ImpactResult& r) {
   if (slides == 0) return Regime::sticking;
   const bool terminal = last->sliding;
   if (slides == 1 && terminal) {
-    const bool before_reversal = !r.slip_reversed || slide->t_start < r.slip_reversal_time;
-    if (!before_reversal) return Regime::sticking;
+    const bool after_reversal = r.slip_reversed && slide->t_start >= r.slip_reversal_time;
+    if (after_reversal || slide->t_start >= r.max_compression_time) return Regime::sticking;
     if (slide->t_start <= 0.1 * r.repulsive_end) return Regime::gross_sliding;
   }
   return Regime::stick_slip;
@@ -187,6 +187,7 @@ ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& se
   r.pre = initial_state(setup);
   const auto ts = contact::timescales(setup.law, setup.contact);
   r.nominal_tc = ts.contact_duration(setup.law.end_rule);
+  r.max_compression_time = std::atan2(ts.omega_d, ts.damping_ratio * ts.omega_0) / ts.omega_d;
   switch (settings.integrator) {
     case Integrator::verlet: integrate_verlet(r); break;
     case Integrator::reference: integrate_reference(r); break;
@@ -200,6 +201,16 @@ ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& se
   r.sliding_fraction = r.contact_duration > 0 ? sliding / r.contact_duration : 0.0;
   r.regime = classify_regime(r);
   measure_outcome(r);
+  if (setup.angle_deg == 0.0 && setup.law.mu > 0.0) {
+    // Head-on: β = 0/0. Report its limit γ → 0+ (the tangential problem is continuous in γ there;
+    // the error of evaluating at 1e-7° is O(1e-9)), with that run's regime and sliding fraction.
+    ImpactSetup tiny = setup;
+    tiny.angle_deg = 1e-7;
+    const ImpactResult limit = solve_impact(tiny, settings);
+    r.beta = limit.beta;
+    r.beta_limit_angle_deg = tiny.angle_deg;
+    r.regime = limit.regime;
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -65,7 +65,8 @@ struct ImpactResult {
   ImpactSetup setup;
   IntegratorSettings settings;
   double e_n = 0.0;
-  double beta = 0.0;
+  double beta = 0.0;                      // at γ = 0 exactly: the limit γ → 0+ (see beta_limit_angle_deg)
+  double beta_limit_angle_deg = 0.0;      // > 0: β was evaluated at this angle, standing for γ → 0+
   Regime regime = Regime::gross_sliding;
   double sliding_fraction = 0.0;          // fraction of contact time with the Coulomb cap active
   double contact_duration = 0.0;
@@ -74,6 +75,7 @@ struct ImpactResult {
   BodyState pre, post;
   std::vector<ContactPhase> phases;   // in time order, covering the contact
   double repulsive_end = 0.0;         // time F_n turns attractive (overlap rule) or the contact ends
+  double max_compression_time = 0.0;  // closed form atan2(ω_d, ζω_0)/ω_d
   bool slip_reversed = false;         // v_s·k̂ < 0 at some time in contact
   double slip_reversal_time = 0.0;    // first such time
   EnergyTerms energy;
@@ -95,7 +97,8 @@ double sticking_beta(double kappa, double e_n);                   // −cos(√(
 //   gross_sliding: after the initial loading of the tangential spring (at most 10% of the
 //     repulsive part), one slide, begun before the slip reversed, to the end of the repulsive part
 //     — the collision is then on the Walton line up to that loading impulse;
-//   sticking: no slide, or one terminal slide begun after the slip reversed (the unloading spring);
+//   sticking: no slide, or one terminal slide begun after the slip reversed or after the maximum
+//     compression (the unloading spring meeting the vanishing cap);
 //   stick_slip: everything else. The attractive tail of the overlap rule
 // (after F_n changes sign the cap restarts from zero and the history resets) does not count.
 Regime classify_regime(const ImpactResult& r);

@@ -58,6 +58,7 @@ nlohmann::json to_json(const ImpactResult& r) {
           {"integrator", to_json(r.settings)},
           {"e_n", r.e_n},
           {"beta", r.beta},
+          {"beta_limit_angle_deg", r.beta_limit_angle_deg},
           {"regime", to_string(r.regime)},
           {"sliding_fraction", r.sliding_fraction},
           {"contact_duration", r.contact_duration},

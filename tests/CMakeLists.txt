@@ -6,4 +6,5 @@ function(stickslip_test name)
 endfunction()
 
 stickslip_test(test_contact contact/test_lsd_parameters.cpp contact/test_lsd_law.cpp)
-stickslip_test(test_collision collision/test_reference.cpp collision/test_table.cpp)
+stickslip_test(test_collision collision/test_reference.cpp collision/test_table.cpp
+               collision/test_extremes.cpp)
