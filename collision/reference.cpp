@@ -177,10 +177,12 @@ void integrate_reference(ImpactResult& r) {
         if (std::abs(ft) < cp - 1e-12 * scale) return false;
         sigma = ft != 0.0 ? (ft > 0 ? 1.0 : -1.0) : (-tg.k_t * s.s > 0 ? 1.0 : -1.0);
         if (std::abs(ft) > cp + 1e-12 * scale) {
-          s.xi = (-sigma * cp - tg.c_t * s.s) / tg.k_t;  // history reset onto the cap
-          return true;
+          // Above the cap (at t* of the overlap rule the cap is zero): reset the history onto it,
+          // then the state sits on the cap and the rate test below decides, as for equality.
+          s.xi = (-sigma * cp - tg.c_t * s.s) / tg.k_t;
         }
-        const double free_rate = -tg.k_t * s.s - tg.c_t * ft / m_t;
+        const double on_cap_force = sigma * cp;
+        const double free_rate = -tg.k_t * s.s - tg.c_t * on_cap_force / m_t;
         return sigma * free_rate > cap_rate(tt);
       };
       double sigma = 1.0;
