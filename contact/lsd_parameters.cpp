@@ -46,10 +46,14 @@ void validate(const LsdParameters& p) {
   };
   require("k_n", p.k_n, p.k_n > 0, "finite, > 0");
   require("kappa", p.kappa, p.kappa > 0, "finite, > 0");
+  // The convention's own damping field is range-checked; the other one is unused but still
+  // recorded in every output, so it must at least be finite.
   if (p.damping_input == DampingInput::restitution) {
     require("e_n", p.e_n, p.e_n > 0 && p.e_n <= 1, "(0, 1]");
+    require("gamma_n", p.gamma_n, true, "finite (unused with damping_input = restitution)");
   } else {
     require("gamma_n", p.gamma_n, p.gamma_n >= 0, "finite, >= 0 and below critical damping");
+    require("e_n", p.e_n, true, "finite (unused with damping_input = gamma_per_unit_mass)");
   }
   require("gamma_t_ratio", p.gamma_t_ratio, p.gamma_t_ratio >= 0, "finite, >= 0");
   require("mu", p.mu, p.mu >= 0, "finite, >= 0");
