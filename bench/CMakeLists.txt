@@ -1,3 +1,6 @@
 # Google Benchmark kernels. Built with the project (CI builds them), never run as tests.
-add_executable(bench_contact_kernel bench_contact_kernel.cpp)
+set(STICKSLIP_BENCH_SIMD_FLAGS "-fno-math-errno" CACHE STRING
+    "Extra compile options of bench/soa_simd_kernel.cpp only (e.g. add -march=native to try wider vectors)")
+add_executable(bench_contact_kernel bench_contact_kernel.cpp soa_simd_kernel.cpp)
+set_source_files_properties(soa_simd_kernel.cpp PROPERTIES COMPILE_OPTIONS "${STICKSLIP_BENCH_SIMD_FLAGS}")
 target_link_libraries(bench_contact_kernel PRIVATE stickslip_contact benchmark::benchmark)

@@ -4,6 +4,9 @@
 //                         contacts (L1/L2-resident): the arithmetic cost of the law.
 //   batch_aos/<variant>   all 10^5 contacts of a realistic list per iteration, array of structs
 //   batch_soa/<variant>   the same list as a struct of arrays (one array per component)
+//   batch_soa_simd/<variant> the SoA loop with __restrict arrays and -fno-math-errno, in its own
+//                         translation unit (bench/soa_simd_kernel.cpp) so that the compiler may
+//                         evaluate two (SSE2) or more contacts per instruction
 //   batch_sorted/<variant> the AoS list reordered so that all sticking contacts come first: the
 //                         same work with a predictable stick/slide branch (an experiment: it
 //                         measures what the unpredictable branch costs, it is not a layout to use)
@@ -26,12 +29,15 @@
 #include <string>
 #include <vector>
 
+#include "bench/contact_soa.hpp"
 #include "contact/lsd_law.hpp"
 #include "contact/lsd_parameters.hpp"
 
 namespace {
 using namespace stickslip;
 using namespace stickslip::contact;
+using bench::ContactListSoa;
+using bench::OutputSoa;
 
 // One prepared contact: the evaluator's input and the history before this step.
 struct ContactRecord {
@@ -124,26 +130,20 @@ ContactList make_contacts(const Variant& v, std::size_t count, std::uint64_t see
 }
 
 // The same list as a struct of arrays.
-struct ContactListSoa {
-  std::vector<double> nx, ny, nz, overlap, vx, vy, vz, wix, wiy, wiz, wjx, wjy, wjz, hx, hy, hz;
-  explicit ContactListSoa(const ContactList& l) {
-    for (const ContactRecord& r : l.records) {
-      const ContactState& s = r.state;
-      nx.push_back(s.normal.x), ny.push_back(s.normal.y), nz.push_back(s.normal.z);
-      overlap.push_back(s.overlap);
-      vx.push_back(s.relative_velocity.x), vy.push_back(s.relative_velocity.y), vz.push_back(s.relative_velocity.z);
-      wix.push_back(s.omega_i.x), wiy.push_back(s.omega_i.y), wiz.push_back(s.omega_i.z);
-      wjx.push_back(s.omega_j.x), wjy.push_back(s.omega_j.y), wjz.push_back(s.omega_j.z);
-      hx.push_back(r.history.x), hy.push_back(r.history.y), hz.push_back(r.history.z);
-    }
+ContactListSoa to_soa(const ContactList& l) {
+  ContactListSoa soa;
+  for (const ContactRecord& r : l.records) {
+    const ContactState& s = r.state;
+    soa.nx.push_back(s.normal.x), soa.ny.push_back(s.normal.y), soa.nz.push_back(s.normal.z);
+    soa.overlap.push_back(s.overlap);
+    soa.vx.push_back(s.relative_velocity.x), soa.vy.push_back(s.relative_velocity.y);
+    soa.vz.push_back(s.relative_velocity.z);
+    soa.wix.push_back(s.omega_i.x), soa.wiy.push_back(s.omega_i.y), soa.wiz.push_back(s.omega_i.z);
+    soa.wjx.push_back(s.omega_j.x), soa.wjy.push_back(s.omega_j.y), soa.wjz.push_back(s.omega_j.z);
+    soa.hx.push_back(r.history.x), soa.hy.push_back(r.history.y), soa.hz.push_back(r.history.z);
   }
-};
-
-struct OutputSoa {
-  std::vector<double> fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, hx, hy, hz;
-  explicit OutputSoa(std::size_t n)
-      : fx(n), fy(n), fz(n), tix(n), tiy(n), tiz(n), tjx(n), tjy(n), tjz(n), hx(n), hy(n), hz(n) {}
-};
+  return soa;
+}
 
 // The batched kernels are out of line so that callgrind can attribute instructions to them.
 template <class Law>
@@ -240,9 +240,39 @@ void batch_sorted(benchmark::State& state, const Variant& v) {
 }
 
 template <class Law>
+void batch_soa_simd(benchmark::State& state, const Variant& v) {
+  const ContactList l = make_contacts(v, kBatchCount, 11);
+  const ContactListSoa in = to_soa(l);
+  OutputSoa out(l.records.size());
+  for (auto _ : state) {
+    bench::evaluate_batch_soa_simd<Law>(l.coefficients, l.dt, in, out);
+    benchmark::DoNotOptimize(out.fx.data());
+    benchmark::DoNotOptimize(out.hx.data());
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, l.records.size(), l);
+  // The vectorised loop must compute exactly what the scalar one does (same operations, same
+  // order; no -ffast-math): compare with the AoS kernel bit for bit.
+  std::vector<ContactOutput> reference(l.records.size());
+  std::vector<Vec3> reference_history(l.records.size());
+  evaluate_batch_aos<Law>(l, reference.data(), reference_history.data());
+  for (std::size_t k = 0; k < l.records.size(); ++k) {
+    const ContactOutput& r = reference[k];
+    const Vec3& h = reference_history[k];
+    if (r.force_on_i.x != out.fx[k] || r.force_on_i.y != out.fy[k] || r.force_on_i.z != out.fz[k] ||
+        r.torque_on_i.x != out.tix[k] || r.torque_on_i.y != out.tiy[k] || r.torque_on_i.z != out.tiz[k] ||
+        r.torque_on_j.x != out.tjx[k] || r.torque_on_j.y != out.tjy[k] || r.torque_on_j.z != out.tjz[k] ||
+        h.x != out.hx[k] || h.y != out.hy[k] || h.z != out.hz[k]) {
+      state.SkipWithError(("SoA simd result differs from AoS at contact " + std::to_string(k)).c_str());
+      return;
+    }
+  }
+}
+
+template <class Law>
 void batch_soa(benchmark::State& state, const Variant& v) {
   const ContactList l = make_contacts(v, kBatchCount, 11);
-  const ContactListSoa in(l);
+  const ContactListSoa in = to_soa(l);
   OutputSoa out(l.records.size());
   for (auto _ : state) {
     evaluate_batch_soa<Law>(l.coefficients, l.dt, in, out);
@@ -263,6 +293,8 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(("single/" + v.name).c_str(), single<Law>, v);
       benchmark::RegisterBenchmark(("batch_aos/" + v.name).c_str(), batch_aos<Law>, v)->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("batch_soa/" + v.name).c_str(), batch_soa<Law>, v)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("batch_soa_simd/" + v.name).c_str(), batch_soa_simd<Law>, v)
+          ->Unit(benchmark::kMicrosecond);
       if constexpr (Law::friction)
         benchmark::RegisterBenchmark(("batch_sorted/" + v.name).c_str(), batch_sorted<Law>, v)
             ->Unit(benchmark::kMicrosecond);
