@@ -241,14 +241,39 @@ struct ContactOde {
   // The phase at a switch, decided from the state as reference.cpp's `decide` does: below the cap
   // → stick; above it → the history resets onto the cap and the contact slides; on it → it slides
   // if the free trial force would outgrow the cap. May reset ξ in y.
-  void decide(sunrealtype* y) {
+  //
+  // Two cases need more care than the reference takes, because there the direction of the trial
+  // force is rounding noise:
+  //  - leaving a slide, the trial force is the cap μ|F_n| ŝ by construction; recomputing it from the
+  //    slaved ξ cancels −k_t ξ against m γ_t v_s (noise ~1e-16 m γ_t |v_s|, far above a cap near 0);
+  //  - where the cap is zero (the F_n sign change, or the first touch of an elastic contact) the
+  //    history resets onto it, F_trial = 0, and only the spring's free loading rate
+  //    Ḟ_trial = −k_t v_s − m γ_t v̇_s has a direction: slide along it iff |Ḟ_trial| > μ d|F_n|/dt.
+  void decide(sunrealtype* y, bool cap_through_zero) {
+    const bool leaving_slide = sliding;
     sliding = false;
     if (!tangential) return;
     const Bodies b = unpack(y);
     const ContactKinematics kin = contact::contact_kinematics(c, contact_state(b));
-    const Vec3 ft = trial_force(b.history, kin.slip_velocity);
-    const double ft_norm = norm(ft);
     const double cap = c.mu * std::abs(signed_normal_force(b.overlap, kin.normal_velocity));
+    if (cap_through_zero || cap == 0.0) {
+      Vec3 damper;
+      if constexpr (Law::tangential_damping) damper = (c.effective_mass * c.gamma_t) * kin.slip_velocity;
+      put3(y, kHistory, -damper / c.k_t);  // F_trial = 0
+      sliding = true;                       // F_t = μ q F_n ŝ ≈ 0 whatever ŝ: the accelerations
+      slide_dir = Vec3{};                   //   of the zero tangential force
+      const ContactKinematics acc = accelerations(y);
+      const Vec3 loading = trial_force(kin.slip_velocity, acc.slip_velocity);
+      const double rate = norm(loading);
+      sliding = rate > 0.0;
+      if (!sliding) return;
+      slide_dir = loading / rate;
+      sliding = slide_margin(y) > 0.0;
+      if (sliding) set_slaved_history(y);
+      return;
+    }
+    const Vec3 ft = leaving_slide ? cap * slide_dir : trial_force(b.history, kin.slip_velocity);
+    const double ft_norm = norm(ft);
     const double scale = std::max({ft_norm, cap, 1e-300});
     if (ft_norm < cap - 1e-12 * scale) return;
     if (ft_norm > 0.0) {
@@ -258,11 +283,10 @@ struct ContactOde {
       if (slip == 0.0) return;  // no force and no slip: nothing to slide
       slide_dir = -kin.slip_velocity / slip;  // the direction −k_t v_s the free spring will load
     }
-    if (ft_norm > cap + 1e-12 * scale) {
-      set_slaved_history(y);
-      sliding = true;
-      return;
-    }
+    // Above the cap the history resets onto it (the LAMMPS clamp); on the cap the rates decide.
+    // (Damping can put the trial force above the cap at first touch, m γ_t v_s0 > μ m γ_n v_n0,
+    // with the free rate already below the cap rate: the reset, then sticking.)
+    if (ft_norm > cap + 1e-12 * scale) set_slaved_history(y);
     sliding = true;  // tentatively, to evaluate the rates under the capped force
     sliding = slide_margin(y) > 0.0;
   }
@@ -359,7 +383,9 @@ void integrate(ImpactResult& r) {
   const VectorPtr y(N_VNew_Serial(kStateSize, ctx.get()));
   const VectorPtr abstol(N_VNew_Serial(kStateSize, ctx.get()));
   if (!y || !abstol) throw std::runtime_error("cvode impact: N_VNew_Serial failed");
-  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y.get()));
+  sunrealtype* yy = N_VGetArrayPointer(y.get());
+  std::copy(y0.begin(), y0.end(), yy);
+  ode.decide(yy, false);  // before CVodeInit, which copies y: the first touch may reset ξ
   std::copy(atol.begin(), atol.end(), N_VGetArrayPointer(abstol.get()));
   const CvodePtr mem(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()));
   if (!mem) throw std::runtime_error("cvode impact: CVodeCreate failed");
@@ -392,8 +418,6 @@ void integrate(ImpactResult& r) {
   r.steps = 0;
   r.rhs_evaluations = 0;
   r.repulsive_end = 0.0;
-  sunrealtype* yy = N_VGetArrayPointer(y.get());
-  ode.decide(yy);
 
   auto collect_counters = [&] {
     long int steps = 0, rhs = 0, rhs_jacobian = 0;
@@ -460,7 +484,7 @@ void integrate(ImpactResult& r) {
       ode.q = -1.0;
       r.repulsive_end = t;
     }
-    ode.decide(yy);
+    ode.decide(yy, force_sign);
   }
 
   r.contact_duration = t;
