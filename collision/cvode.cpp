@@ -387,6 +387,11 @@ void integrate(ImpactResult& r) {
   std::copy(y0.begin(), y0.end(), yy);
   ode.decide(yy, false);  // before CVodeInit, which copies y: the first touch may reset ξ
   std::copy(atol.begin(), atol.end(), N_VGetArrayPointer(abstol.get()));
+  // Declared before the CVODE memory so that they outlive it (destruction runs in reverse order,
+  // CVodeFree first, as the SUNDIALS examples free them).
+  MatrixPtr matrix;
+  LinearSolverPtr linear;
+  NonlinearSolverPtr fixed_point;
   const CvodePtr mem(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()));
   if (!mem) throw std::runtime_error("cvode impact: CVodeCreate failed");
   check(CVodeSetErrHandlerFn(mem.get(), error_handler, &message), "CVodeSetErrHandlerFn", message);
@@ -394,9 +399,6 @@ void integrate(ImpactResult& r) {
   check(CVodeSVtolerances(mem.get(), set.rtol, abstol.get()), "CVodeSVtolerances", message);
   check(CVodeSetUserData(mem.get(), &ode), "CVodeSetUserData", message);
   check(CVodeSetMaxNumSteps(mem.get(), 1000000), "CVodeSetMaxNumSteps", message);
-  MatrixPtr matrix;
-  LinearSolverPtr linear;
-  NonlinearSolverPtr fixed_point;
   if (bdf) {
     matrix.reset(SUNDenseMatrix(kStateSize, kStateSize, ctx.get()));
     if (!matrix) throw std::runtime_error("cvode impact: SUNDenseMatrix failed");
