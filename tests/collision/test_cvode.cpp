@@ -151,6 +151,26 @@ TEST(Cvode, BdfGlobalErrorOnTheElasticNormalOscillator) {
   EXPECT_LT(e14, e12);
 }
 
+TEST(Cvode, SticksAfterTheZeroCapWhereTheCapOutgrowsTheSpring) {
+  // Overlap rule: at t* the cap μ|F_n| passes through zero and the history resets onto it; here the
+  // free spring rate k_t|v_s| is 1e-3 below the cap rate, so the contact sticks on [t*, 0.99109 t_c]
+  // and then slides. The reference (reference.cpp `decide`, above-the-cap branch without the rate
+  // test) slides through and gives β = 0.568765076879, 2.717e-7 low: the one case of the shipped grid
+  // (pair and wall) where it misses 1e-8. With the rate test added after its reset it gives
+  // 0.568765348619, as CVODE does at rtol 1e-12..1e-14 (±3e-10). Pinned here, not against the reference.
+  for (Integrator integrator : {Integrator::cvode_bdf, Integrator::cvode_adams}) {
+    for (ContactKind kind : {ContactKind::pair, ContactKind::wall}) {
+      const ImpactResult r = solve_impact(make_setup(0.67, 2.0, 0.9, 78.0, kind), cvode(integrator, 1e-12));
+      EXPECT_NEAR(r.beta, 0.5687653486, 1e-8) << to_string(integrator);
+      const auto at_t_star = std::find_if(r.phases.begin(), r.phases.end(),
+                                          [&](const ContactPhase& p) { return p.t_start == r.repulsive_end; });
+      ASSERT_NE(at_t_star, r.phases.end());
+      EXPECT_FALSE(at_t_star->sliding);
+      EXPECT_NEAR(at_t_star->t_end / r.nominal_tc, 0.991092336, 1e-7);
+    }
+  }
+}
+
 // ---- further physics the grid does not cover ---------------------------------------------------
 
 TEST(Cvode, TangentialDampingAndSpinAgreeWithReference) {

@@ -15,6 +15,25 @@ using namespace stickslip;
 using namespace stickslip::collision;
 using contact::ContactKind;
 
+// Known defect of the reference (reference.cpp `decide`, found by this test): at the F_n sign change
+// t* of the overlap rule the cap is zero and the trial force rounding noise; decide takes the
+// "above the cap" branch and returns `slide` without the rate test, and the slide's stop condition
+// h2 > 0 at t* is missed because first_crossing assumes h2(t0) ≤ 0 and only samples at t0 + h, where
+// h2 is negative again. Correct: stick on [t*, 0.99109 t_c] (free spring rate k_t|v_s| is 1e-3 below
+// the cap rate), then slide. The reference's β = 0.568765076879 is 2.717e-7 low; cvode-bdf and -adams
+// at rtol 1e-12..1e-14 and the reference with the rate test added after the reset all give
+// β = 0.5687653486 (±3e-10). Such cases are checked against that value and reported separately.
+struct KnownReferenceDefect {
+  double kappa, mu, e_n, angle, beta;
+};
+constexpr KnownReferenceDefect kKnownReferenceDefects[] = {{0.67, 2.0, 0.9, 78.0, 0.5687653486}};
+
+const KnownReferenceDefect* known_defect(const ImpactSetup& s) {
+  for (const auto& k : kKnownReferenceDefects)
+    if (s.law.kappa == k.kappa && s.law.mu == k.mu && s.law.e_n == k.e_n && s.angle_deg == k.angle) return &k;
+  return nullptr;
+}
+
 struct Worst {
   double value = 0.0;
   std::string where;
@@ -69,10 +88,27 @@ TEST(CvodeLong, ShippedGridAgreesWithReference) {
         const ImpactResult r = solve_impact(s, tight);
         my_seconds += r.wall_seconds;
         my_rhs += r.rhs_evaluations;
+        if (const KnownReferenceDefect* k = known_defect(s)) {
+          const bool ok = std::abs(r.beta - k->beta) <= 1e-8 && std::abs(r.e_n - ref.e_n) <= 1e-8;
+#pragma omp critical(report)
+          std::printf("  known reference defect, kappa %.6g mu %g e_n %g angle %g %s: beta %.12f, reference %.12f "
+                      "(off by %.3e), expected %.10f: %s\n",
+                      s.law.kappa, s.law.mu, s.law.e_n, s.angle_deg, std::string(contact::to_string(s.contact)).c_str(),
+                      r.beta, ref.beta, r.beta - ref.beta, k->beta, ok ? "ok" : "FAILED");
+          if (!ok) ++my_over;
+          continue;
+        }
         const double d_beta = std::abs(r.beta - ref.beta), d_e = std::abs(r.e_n - ref.e_n);
         keep_worse(my_beta, d_beta, s);
         keep_worse(my_e, d_e, s);
-        if (d_beta > 1e-8 || d_e > 1e-8) ++my_over;
+        if (d_beta > 1e-8 || d_e > 1e-8) {
+          ++my_over;
+#pragma omp critical(report)
+          std::printf("  over 1e-8: kappa %.6g mu %g e_n %g angle %g %s: beta %.12f (reference %.12f), e_n %.12f "
+                      "(reference %.12f)\n",
+                      s.law.kappa, s.law.mu, s.law.e_n, s.angle_deg, std::string(contact::to_string(s.contact)).c_str(),
+                      r.beta, ref.beta, r.e_n, ref.e_n);
+        }
       } catch (const std::exception&) {
         ++my_failed;
       }
@@ -89,7 +125,7 @@ TEST(CvodeLong, ShippedGridAgreesWithReference) {
   }
   std::printf("cvode-bdf rtol 1e-12 vs reference, %ld cases (overlap rule), %d threads, %.1f s wall:\n", n_cases,
               omp_get_max_threads(), omp_get_wtime() - start);
-  std::printf("  max |dbeta| = %.3e at %s\n  max |de_n|  = %.3e at %s\n", beta.value, beta.where.c_str(), e_n.value,
+  std::printf("  (excluding the known reference defects above)\n  max |dbeta| = %.3e at %s\n  max |de_n|  = %.3e at %s\n", beta.value, beta.where.c_str(), e_n.value,
               e_n.where.c_str());
   std::printf("  cases over 1e-8: %ld; cvode cost %.0f us/impact, %.0f rhs evaluations/impact\n", over,
               1e6 * seconds / n_cases, static_cast<double>(rhs) / n_cases);
