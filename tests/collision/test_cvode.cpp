@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,10 @@ struct GridCase {
   double rtol;
   double bound;  // on |Δβ| and |Δe_n|
 };
+
+void PrintTo(const GridCase& g, std::ostream* os) {
+  *os << to_string(g.integrator) << " rtol " << g.rtol << " bound " << g.bound;
+}
 
 class CvodeGrid : public testing::TestWithParam<GridCase> {};
 
