@@ -1,3 +1,3 @@
 # The stickslip executable: CLI parsing (main.cpp) and one file per subcommand.
-add_executable(stickslip main.cpp impact_command.cpp)
-target_link_libraries(stickslip PRIVATE stickslip_collision CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(stickslip main.cpp impact_command.cpp bed_command.cpp)
+target_link_libraries(stickslip PRIVATE stickslip_collision stickslip_bulk CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,6 +1,7 @@
 #pragma once
 // The stickslip subcommands, each a plain function of its options (CLI parsing lives in main.cpp).
 #include <string>
+#include <vector>
 
 #include "collision/impact.hpp"
 
@@ -16,5 +17,19 @@ int run_impact(const Invocation& inv, const collision::ImpactSetup& setup, const
 
 // `stickslip` with no subcommand: the built-in default job, a small e_n, β table for the paper's κ.
 int run_default(const Invocation& inv);
+
+// `stickslip bed`: the vibrated-bed DEM (bed_command.cpp, bulk/README.md).
+struct BedOptions {
+  std::string scene_file;                // --scene
+  std::string out_dir;                   // --out (default bed_out, or the restart directory)
+  double time = 0.0;                     // --time: total simulated time of the stage plan (0: the scene's)
+  std::vector<std::string> settings;     // --set key=value
+  std::string restart_dir;               // --restart DIR
+  double stop_at = 0.0;                  // --stop-at T: checkpoint and stop at simulated time T
+  std::string export_lammps;             // --export-lammps FILE
+  bool no_plots = false;
+  bool quiet = false;
+};
+int run_bed(const Invocation& inv, const BedOptions& options);
 
 }  // namespace stickslip::app

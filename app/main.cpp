@@ -78,6 +78,23 @@ int main(int argc, char** argv) {
   impact->add_option("--spin-i", spin_i, "initial spin of i (3 numbers)")->expected(3);
   impact->add_option("--spin-j", spin_j, "initial spin of j (3 numbers)")->expected(3);
 
+  // ---- bed (issue 4: bulk/) ----
+  auto* bed = app.add_subcommand("bed", "vibrated-bed DEM (bulk/README.md): writes DIR/summary.json, profiles.csv, "
+                                        "contacts.csv and PNG plots");
+  app::BedOptions bed_options;
+  bed->add_option("--scene", bed_options.scene_file, "scene file (JSON); default: the built-in paper scene "
+                                                      "(= bulk/scenes/default.json)");
+  bed->add_option("--out", bed_options.out_dir, "output directory (default bed_out, or the --restart directory)");
+  bed->add_option("--time", bed_options.time, "total simulated time; scales every stage of the plan");
+  bed->add_option("--set", bed_options.settings, "override a scene key: key=value (e.g. law.mu=10, stages.1.duration=5)");
+  bed->add_option("--restart", bed_options.restart_dir, "continue from DIR/checkpoint.bin (bitwise-identically)");
+  bed->add_option("--stop-at", bed_options.stop_at, "checkpoint and stop at this simulated time");
+  bed->add_option("--export-lammps", bed_options.export_lammps, "write the scene as a LAMMPS input deck FILE "
+                                                                 "(+ FILE.data) and exit");
+  bed->add_flag("--no-plots", bed_options.no_plots, "do not make the PNG plots");
+  bed->add_flag("--quiet", bed_options.quiet, "no progress bar");
+  // ---- end bed ----
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,6 +110,7 @@ int main(int argc, char** argv) {
       if (!spin_j.empty()) setup.spin_j = {spin_j[0], spin_j[1], spin_j[2]};
       return app::run_impact(inv, setup, settings);
     }
+    if (bed->parsed()) return app::run_bed(inv, bed_options);  // bed (issue 4)
     return app::run_default(inv);
   } catch (const contact::ParameterError& e) {
     std::cerr << "stickslip: error: " << e.what() << '\n';

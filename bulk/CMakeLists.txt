@@ -1,1 +1,7 @@
-# The vibrated-bed DEM (see README.md here); nothing is built from this folder yet.
+# bulk/ — the vibrofluidized-bed DEM of the reference paper (issue 4): scene, neighbour search,
+# the time step over contact::LsdLaw, sampling, per-contact records, checkpoints, outputs.
+add_library(stickslip_bulk scene.cpp neighbor.cpp contacts.cpp sampler.cpp bed.cpp checkpoint.cpp output.cpp
+            lammps_export.cpp)
+target_link_libraries(stickslip_bulk PUBLIC stickslip_collision stickslip_contact stickslip_common
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(stickslip_bulk PRIVATE STICKSLIP_BULK_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

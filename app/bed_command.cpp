@@ -1,0 +1,110 @@
+// `stickslip bed`: the vibrated-bed DEM (bulk/). Options are parsed in main.cpp.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "bulk/bed.hpp"
+#include "bulk/output.hpp"
+#include "stickslip/version.hpp"
+
+namespace stickslip::app {
+
+namespace {
+
+std::string format_seconds(double s) {
+  char buf[64];
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  else if (t >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", t);
+  return buf;
+}
+
+// Progress bar with ETA on stderr: redrawn in place on a terminal, a line every 10 s otherwise.
+struct ProgressBar {
+  bool tty = ::isatty(2) != 0;
+  double start_time = 0.0;  // simulated time at the start of this process (restarts)
+  double last_line = -1e9;
+  void operator()(const bulk::Progress& p) {
+    const double frac = p.total_time > 0 ? p.time / p.total_time : 1.0;
+    const double rate = p.wall_seconds > 0 ? (p.time - start_time) / p.wall_seconds : 0.0;
+    const double eta = rate > 0 ? (p.total_time - p.time) / rate : -1;
+    char bar[41];
+    const int filled = static_cast<int>(40 * std::min(1.0, frac));
+    for (int i = 0; i < 40; ++i) bar[i] = i < filled ? '#' : '.';
+    bar[40] = 0;
+    if (tty) {
+      std::fprintf(stderr, "\r[%s] %5.1f%%  t = %.4g / %.4g  stage %d  ETA %s   ", bar, 100 * frac, p.time,
+                   p.total_time, p.stage, format_seconds(eta).c_str());
+    } else if (p.wall_seconds - last_line >= 10.0) {
+      last_line = p.wall_seconds;
+      std::fprintf(stderr, "stickslip bed: %5.1f%%  t = %.4g / %.4g  stage %d  ETA %s\n", 100 * frac, p.time,
+                   p.total_time, p.stage, format_seconds(eta).c_str());
+    }
+    std::fflush(stderr);
+  }
+};
+
+}  // namespace
+
+int run_bed(const Invocation& inv, const BedOptions& o) {
+  using namespace bulk;
+  if (!o.restart_dir.empty() && (!o.scene_file.empty() || !o.settings.empty() || o.time > 0))
+    throw contact::ParameterError("--restart", o.restart_dir,
+                                  "alone: a restart continues the checkpoint's scene (no --scene, --set or --time)");
+  // Everything is validated before any file is written.
+  Bed bed;
+  bool restarted = false;
+  if (!o.restart_dir.empty()) {
+    bed = read_checkpoint(o.restart_dir);
+    restarted = true;
+  } else {
+    Scene base = o.scene_file.empty() ? default_scene() : load_scene(o.scene_file);
+    nlohmann::json j = to_json(base);
+    for (const auto& a : o.settings) apply_setting(j, a);
+    Scene scene = scene_from_json(j);
+    if (o.time > 0) set_total_time(scene, o.time);
+    validate(scene);
+    bed = Bed(scene);
+  }
+  const std::string out = !o.out_dir.empty() ? o.out_dir : (!o.restart_dir.empty() ? o.restart_dir : "bed_out");
+  RunInfo info{inv.command_line, kVersion, 0.0, 0.0, restarted};
+  if (!o.export_lammps.empty()) {
+    export_lammps(o.export_lammps, bed, info);
+    std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps.c_str(), o.export_lammps.c_str());
+    return 0;
+  }
+
+  ProgressBar bar;
+  bar.start_time = bed.clock().time;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double steps0 = bed.particle_steps();
+  const bool completed = bed.run([&](const Bed& b) { write_checkpoint(out, b); },
+                                 o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar),
+                                 o.stop_at);
+  info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  info.particle_steps = bed.particle_steps() - steps0;
+  if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
+  write_checkpoint(out, bed);
+  if (!completed) {
+    std::fprintf(stderr, "stickslip bed: stopped at t = %.6g; continue with: stickslip bed --restart %s\n",
+                 bed.clock().time, out.c_str());
+    return 0;
+  }
+  write_outputs(out, bed, info);
+  if (!o.no_plots) write_plots(out);
+  const double pss = info.wall_seconds > 0 ? info.particle_steps / info.wall_seconds : 0.0;
+  std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g particle-steps/s)\n",
+               out.c_str(), pss);
+  return 0;
+}
+
+}  // namespace stickslip::app

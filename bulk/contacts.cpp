@@ -1,0 +1,85 @@
+#include "bulk/contacts.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace stickslip::bulk {
+
+namespace {
+// Components of v in the orthonormal frame (n̂, k̂, n̂ × k̂): the impact solver's frame (+x, +y, +z).
+Vec3 in_frame(const Vec3& v, const Vec3& n, const Vec3& k, const Vec3& b) { return {dot(v, n), dot(v, k), dot(v, b)}; }
+
+collision::BodyState rotate(const collision::BodyState& s, const Vec3& n, const Vec3& k, const Vec3& b) {
+  return {in_frame(s.v_i, n, k, b), in_frame(s.v_j, n, k, b), in_frame(s.omega_i, n, k, b), in_frame(s.omega_j, n, k, b)};
+}
+}  // namespace
+
+void finish_contact(ActiveContact& a, const Scene& scene) {
+  ContactRecord& rec = a.rec;
+  const bool pair = rec.j >= 0;
+  const Vec3 n = rec.normal;
+  Vec3 k = a.slip_direction;
+  if (norm2(k) == 0.0) {  // head-on: any tangent direction
+    k = std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
+    k = k / norm(k);
+  }
+  const Vec3 b = cross(n, k);
+
+  collision::ImpactResult r;
+  r.setup.law = scene.law;
+  r.setup.contact = pair ? contact::ContactKind::pair : contact::ContactKind::wall;
+  r.pre = rotate(rec.pre, n, k, b);
+  r.post = rotate(rec.post, n, k, b);
+  if (!pair) r.pre.v_j = r.pre.omega_j = r.post.v_j = r.post.omega_j = Vec3{};
+  const double R = 0.5 * scene.law.diameter;
+  const Vec3 v = r.pre.v_i - r.pre.v_j;
+  const Vec3 spin = R * r.pre.omega_i + (pair ? R : 0.0) * r.pre.omega_j;
+  const Vec3 n0{1, 0, 0};
+  const Vec3 slip = v - dot(v, n0) * n0 + cross(spin, n0);
+  const double v_n = dot(v, n0);
+  rec.speed = std::sqrt(v_n * v_n + norm2(slip));
+  rec.impact_angle_deg = std::atan2(norm(slip), std::abs(v_n)) * 180.0 / std::numbers::pi;
+  r.setup.speed = rec.speed > 0 ? rec.speed : 1.0;
+  r.phases = a.phases;
+  r.repulsive_end = a.repulsive_end > 0 ? a.repulsive_end : rec.t_end - rec.t_start;
+  r.slip_reversed = a.slip_reversed;
+  r.slip_reversal_time = a.slip_reversal_time;
+  r.contact_duration = rec.t_end - rec.t_start;
+  collision::measure_outcome(r);
+  rec.regime = r.phases.empty() ? collision::Regime::sticking : collision::classify_regime(r);
+  double sliding = 0;
+  for (const auto& p : r.phases)
+    if (p.sliding) sliding += p.t_end - p.t_start;
+  rec.sliding_fraction = r.contact_duration > 0 ? sliding / r.contact_duration : 0.0;
+  rec.e_n = r.e_n;
+  rec.beta = r.beta;
+  // measure_outcome gives energies in units of m|G|²; the paper's unit is m U_0².
+  const double u0 = scene.base_velocity();
+  const double to_paper = u0 > 0 ? (r.setup.speed * r.setup.speed) / (u0 * u0) : 1.0;
+  rec.delta_E = r.energy.delta_total * to_paper;
+  rec.exchange = r.energy.exchange * to_paper;
+  rec.theta = r.energy.theta;
+  rec.delta_translational = r.energy.delta_translational * to_paper;
+  rec.delta_rotational = r.energy.delta_rotational * to_paper;
+}
+
+const char* contact_csv_header() {
+  return "i,j,kind,t_start,t_end,nx,ny,nz,"
+         "pre_vix,pre_viy,pre_viz,pre_vjx,pre_vjy,pre_vjz,pre_wix,pre_wiy,pre_wiz,pre_wjx,pre_wjy,pre_wjz,"
+         "post_vix,post_viy,post_viz,post_vjx,post_vjy,post_vjz,post_wix,post_wiy,post_wiz,post_wjx,post_wjy,post_wjz,"
+         "speed,impact_angle_deg,e_n,beta,binary,regime,sliding_fraction,delta_E,delta_E_tr,delta_E_rot,E_exch,Theta";
+}
+
+void write_contact_row(std::FILE* f, const ContactRecord& r) {
+  const char* kind = r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall");
+  std::fprintf(f, "%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g", r.i, r.j, kind, r.t_start, r.t_end, r.normal.x, r.normal.y,
+               r.normal.z);
+  for (const collision::BodyState* s : {&r.pre, &r.post})
+    for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j}) std::fprintf(f, ",%.9g,%.9g,%.9g", v->x, v->y, v->z);
+  std::fprintf(f, ",%.9g,%.6f,%.9g,%.9g,%d,%s,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.speed, r.impact_angle_deg, r.e_n,
+               r.beta, r.binary ? 1 : 0, std::string(collision::to_string(r.regime)).c_str(), r.sliding_fraction,
+               r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta);
+}
+
+}  // namespace stickslip::bulk

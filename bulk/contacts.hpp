@@ -1,0 +1,58 @@
+#pragma once
+// Per-contact records of the bed (bulk/README.md "contacts.csv"): pre-collision state at the
+// contact's first step, post-collision state after its last, and the outcome measured with
+// collision::measure_outcome — the same β, e_n and eqs. (1)–(3) terms as the impact solver.
+//
+// Frame: n̂ = contact normal at the first step (from i to j; for a wall from the particle to the
+// wall), k̂ = direction of the pre-collision slip velocity. For a wall contact the velocities are
+// relative to the wall at the start and at the end respectively (the wall moves).
+#include <cstdio>
+#include <vector>
+
+#include "bulk/scene.hpp"
+#include "collision/impact.hpp"
+
+namespace stickslip::bulk {
+
+inline constexpr int kBottomWall = -1;
+inline constexpr int kTopWall = -2;
+
+struct ContactRecord {
+  int i = 0, j = 0;            // j = kBottomWall / kTopWall for a wall contact
+  double t_start = 0.0, t_end = 0.0;
+  Vec3 normal;                 // n̂ at the first step
+  collision::BodyState pre;    // lab frame (wall contacts: relative to the wall)
+  collision::BodyState post;
+  bool binary = true;          // no other contact of i or j overlapped it in time
+  collision::Regime regime = collision::Regime::gross_sliding;
+  double sliding_fraction = 0.0;
+  // Outcome (measure_outcome). Energies in the paper's units m U_0² (velocities v/U_0).
+  double impact_angle_deg = 0.0;  // tan γ = |v_s|/|v_n|
+  double e_n = 0.0, beta = 0.0;
+  double delta_E = 0.0;           // ΔE, post − pre kinetic energy (≤ 0)
+  double exchange = 0.0;          // E_exch = η₂ |Ω_ij · (n̂ × G)|
+  double theta = 0.0;             // Θ = E_exch/|ΔE|
+  double delta_translational = 0.0, delta_rotational = 0.0;
+  double speed = 0.0;             // |G| of the pre-collision contact point [√(gd)]
+};
+
+// A contact in progress.
+struct ActiveContact {
+  ContactRecord rec;
+  Vec3 slip_direction;            // k̂ of the pre-collision slip
+  std::vector<collision::ContactPhase> phases;
+  double repulsive_end = 0.0;     // time into the contact at which F_n turned attractive
+  bool slip_reversed = false;
+  double slip_reversal_time = 0.0;
+  long steps = 0;
+  bool in_use = false;
+};
+
+// Fills the outcome fields of `a.rec` (e_n, β, regime, ΔE, E_exch, Θ) from its pre/post states.
+void finish_contact(ActiveContact& a, const Scene& scene);
+
+// Column order of contacts.csv and one row of it.
+const char* contact_csv_header();
+void write_contact_row(std::FILE* f, const ContactRecord& r);
+
+}  // namespace stickslip::bulk

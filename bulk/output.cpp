@@ -1,0 +1,241 @@
+#include "bulk/output.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace stickslip::bulk {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+void write_file_atomic(const std::string& path, const std::string& bytes) {
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      ::close(fd);
+      throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw std::runtime_error("cannot sync " + tmp.string() + ": " + std::strerror(errno));
+  if (std::rename(tmp.c_str(), target.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp.string() + ": " + std::strerror(errno));
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+namespace {
+
+std::string stage_dt_text(const Scene& s) {
+  std::ostringstream o;
+  o.precision(10);
+  for (std::size_t i = 0; i < s.stages.size(); ++i) {
+    if (i) o << "; ";
+    o << s.stages[i].name << ": dt = t_c/" << s.stages[i].steps_per_tc << " = " << s.dt(s.stages[i]) << " for "
+      << s.stages[i].duration << (s.stages[i].sample ? " (sampled)" : "");
+  }
+  return o.str();
+}
+
+constexpr const char* kIntegrator =
+    "velocity Verlet with rotation, LAMMPS fix nve/sphere order (half-kick, drift, forces with the "
+    "tangential history advanced at half-step velocities, half-kick)";
+
+std::string metadata(const Bed& bed, const RunInfo& info) {
+  const Scene& s = bed.scene();
+  std::ostringstream o;
+  o.precision(10);
+  o << "# code_version: " << info.version << '\n'
+    << "# command: " << info.command_line << '\n'
+    << "# integrator: " << kIntegrator << '\n'
+    << "# t_c: " << s.contact_time() << " (" << contact::to_string(s.tc_contact) << " contact, "
+    << contact::to_string(s.law.end_rule) << " end rule)\n"
+    << "# dt: " << stage_dt_text(s) << '\n'
+    << "# N: " << s.particle_count() << '\n'
+    << "# U_0: " << s.base_velocity() << " (2 pi A f)\n"
+    << "# normalisation: v/U_0, Omega = d omega/(2 U_0), T_i = 1/2 <(v_i - <v_i>)^2>, "
+       "T_R,i = (I_hat/2) <(Omega_i - <Omega_i>)^2>, I_hat = 2/5; z from the vibrating base\n"
+    << "# scene: " << to_json(s).dump() << '\n';
+  return o.str();
+}
+
+double safe(double v) { return std::isfinite(v) ? v : 0.0; }
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) {
+  fs::create_directories(dir);
+  const Scene& s = bed.scene();
+  const double median_beta = bed.median_pair_beta();
+  const BedStatistics st = analyse(bed.sampler(), s, s.sample_interval, median_beta);
+  const ContactStatistics cs = contact_statistics(bed.contact_records(), bed.contacts_ended());
+  const std::string meta = metadata(bed, info);
+
+  // profiles.csv
+  std::ostringstream p;
+  p << meta << "# samples: " << st.samples << ", sampled_time: " << st.sampled_time << '\n'
+    << "# columns: z [d] from the vibrating base (bin centre), count = particle-samples in the bin\n"
+    << "z,count,volume_fraction,T_x,T_y,T_z,T_Rx,T_Ry,T_Rz,T,T_R,T_x_over_T_Rx,T_y_over_T_Ry,T_z_over_T_Rz,T_over_T_R,"
+       "mean_vx,mean_vy,mean_vz,mean_Omega_x,mean_Omega_y,mean_Omega_z\n";
+  int last = 0;
+  for (int k = 0; k < static_cast<int>(st.profile.size()); ++k)
+    if (st.profile[k].count > 0) last = k;
+  char line[1024];
+  for (int k = 0; k <= last; ++k) {
+    const auto& r = st.profile[k];
+    const double T = (r.T[0] + r.T[1] + r.T[2]) / 3.0, TR = (r.TR[0] + r.TR[1] + r.TR[2]) / 3.0;
+    auto ratio = [](double a, double b) { return b > 0 ? a / b : std::nan(""); };
+    std::snprintf(line, sizeof line,
+                  "%.6g,%.0f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                  r.z, r.count, r.volume_fraction, r.T[0], r.T[1], r.T[2], r.TR[0], r.TR[1], r.TR[2], T, TR,
+                  ratio(r.T[0], r.TR[0]), ratio(r.T[1], r.TR[1]), ratio(r.T[2], r.TR[2]), ratio(T, TR), r.mean_v[0],
+                  r.mean_v[1], r.mean_v[2], r.mean_omega[0], r.mean_omega[1], r.mean_omega[2]);
+    p << line;
+  }
+
+  // contacts.csv
+  std::string contacts_text;
+  {
+    char* buf = nullptr;
+    std::size_t len = 0;
+    std::FILE* f = open_memstream(&buf, &len);
+    std::fprintf(f, "%s", meta.c_str());
+    std::fprintf(f, "# contacts ended in sampling stages: %ld, recorded here: %zu (max_contact_records)\n",
+                 bed.contacts_ended(), bed.contact_records().size());
+    std::fprintf(f, "# pre = velocities and spins at the contact's first step, post = after its last step; wall "
+                    "contacts relative to the wall; j = -1 bottom wall, -2 top wall\n");
+    std::fprintf(f, "# n = contact normal at the first step (i to j, particle to wall); beta, e_n, Delta E, E_exch, "
+                    "Theta as collision::measure_outcome (eqs. 1-3) in the frame (n, slip direction); energies in m U_0^2\n");
+    std::fprintf(f, "%s\n", contact_csv_header());
+    for (const auto& r : bed.contact_records()) write_contact_row(f, r);
+    std::fclose(f);
+    contacts_text.assign(buf, len);
+    std::free(buf);
+  }
+
+  // summary.json
+  const double u0 = s.base_velocity();
+  json j;
+  j["K"] = num(st.K);
+  j["K_stderr"] = num(st.K_stderr);
+  j["KE_T"] = num(st.KE_T);
+  j["KE_T_stderr"] = num(st.KE_T_stderr);
+  j["KE_R"] = num(st.KE_R);
+  j["KE_R_stderr"] = num(st.KE_R_stderr);
+  j["K_number_weighted"] = num(st.K_number_weighted);
+  j["K_number_weighted_stderr"] = num(st.K_number_weighted_stderr);
+  j["bed_height"] = st.bed_height;
+  j["T_o_fit"] = num(st.T_o_fit);
+  j["T_o_fit_stderr"] = num(st.T_o_fit_stderr);
+  j["T_o_fit_range"] = {st.fit_z_min, st.fit_z_max};
+  j["T_o_eq6"] = num(st.T_o_eq6);
+  j["T_o_eq7"] = num(st.T_o_eq7);
+  j["T_o_eq8"] = num(st.T_o_eq8);
+  j["U0_sq_over_T_o_fit"] = num(st.T_o_fit > 0 ? u0 * u0 / st.T_o_fit : std::nan(""));
+  j["Nd2_one_minus_en2"] = s.number_density * (1 - s.law.e_n * s.law.e_n);
+  j["T_Ro_over_T_o"] = num(st.T_Ro_over_T_o);
+  j["median_pair_beta"] = median_beta;
+  const char* names[4] = {"delta_E", "E_exch", "theta", "beta"};
+  for (int q = 0; q < 4; ++q)
+    for (int k = 0; k < 3; ++k) j[std::string(names[q]) + "_q" + std::to_string(k + 1)] = num(cs.q[q][k]);
+  j["gross_sliding_fraction"] = cs.gross_sliding_fraction;
+  j["sticking_fraction"] = cs.sticking_fraction;
+  j["stick_slip_fraction"] = cs.stick_slip_fraction;
+  j["contacts"] = cs.contacts;
+  j["contacts_recorded"] = cs.recorded;
+  j["binary_contacts_recorded"] = cs.binary;
+  j["binary_pair_contacts_recorded"] = cs.pair_binary;
+  j["samples"] = st.samples;
+  j["sampled_time"] = st.sampled_time;
+  j["blocks"] = st.blocks_used;
+  j["N"] = s.particle_count();
+  j["U_0"] = u0;
+  j["t_c"] = s.contact_time();
+  j["simulated_time"] = bed.clock().time;
+  j["steps"] = bed.clock().total_steps;
+  j["neighbor_builds"] = bed.neighbor_builds();
+  j["wall_seconds"] = info.wall_seconds;
+  j["particle_steps_per_second"] = info.wall_seconds > 0 ? info.particle_steps / info.wall_seconds : 0.0;
+  j["restarted"] = info.restarted;
+  j["integrator"] = kIntegrator;
+  json dts = json::array();
+  for (const auto& stg : s.stages)
+    dts.push_back({{"stage", stg.name}, {"dt", s.dt(stg)}, {"steps_per_tc", stg.steps_per_tc}, {"duration", stg.duration},
+                   {"sample", stg.sample}});
+  j["dt"] = dts;
+  j["scene"] = to_json(s);
+  j["code_version"] = info.version;
+  j["command"] = info.command_line;
+  j["notes"] = {
+      "K = KE_T/KE_R, height averages (1/h) int_0^h over bins with particles, h = bed_height; errors are "
+      "standard errors over `blocks` equal blocks of the sampled time",
+      "T_o_fit is dimensional (units g d) from ln(volume fraction) = c - g z/T_o over T_o_fit_range; "
+      "T_o_eq6..8 are the paper's eqs. (6)-(8) with the median binary pair beta",
+      "contact quartiles are over recorded binary pair contacts; energies in m U_0^2"};
+  (void)safe;
+
+  // Write all three under temporary names, then rename together.
+  write_file_atomic((fs::path(dir) / "profiles.csv").string(), p.str());
+  write_file_atomic((fs::path(dir) / "contacts.csv").string(), contacts_text);
+  write_file_atomic((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
+}
+
+bool write_plots(const std::string& dir) {
+  const std::string script = std::string(STICKSLIP_BULK_DIR) + "/plot_profiles.py";
+  for (const char* python : {"python3", "/usr/bin/python3"}) {
+    const std::string probe = std::string(python) + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(probe.c_str()) != 0) continue;
+    const std::string cmd = std::string(python) + " '" + script + "' '" + dir + "'";
+    if (std::system(cmd.c_str()) == 0) return true;
+    std::cerr << "stickslip: warning: the plot script failed (" << cmd << "); no PNG plots\n";
+    return false;
+  }
+  std::cerr << "stickslip: warning: python3 with matplotlib not found; no PNG plots (install python3-matplotlib)\n";
+  return false;
+}
+
+void write_checkpoint(const std::string& dir, const Bed& bed) {
+  fs::create_directories(dir);
+  write_file_atomic((fs::path(dir) / "checkpoint.bin").string(), bed.serialize());
+}
+
+Bed read_checkpoint(const std::string& dir) {
+  const fs::path p = fs::path(dir) / "checkpoint.bin";
+  if (!fs::exists(p)) throw std::runtime_error("no checkpoint at " + p.string());
+  return Bed::deserialize(read_file(p.string()));
+}
+
+}  // namespace stickslip::bulk

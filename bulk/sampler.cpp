@@ -1,0 +1,282 @@
+#include "bulk/sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace stickslip::bulk {
+
+void Sampler::init(const Scene& s, long planned_samples) {
+  bin_width = s.bin_width;
+  bins = static_cast<int>(std::ceil((s.top_wall_height - s.wall_min()) / s.bin_width)) + 1;
+  blocks = s.blocks;
+  samples_per_block = std::max(1L, planned_samples / blocks);
+  samples = 0;
+  acc.assign(static_cast<std::size_t>(blocks) * bins * kBinFields, 0.0);
+  block_samples.assign(blocks, 0);
+  totals.assign(static_cast<std::size_t>(blocks) * 3, 0.0);
+}
+
+void Sampler::add(const std::vector<Vec3>& position, const std::vector<Vec3>& velocity,
+                  const std::vector<Vec3>& omega, double z_wall, double u0, double diameter) {
+  const int block = static_cast<int>(std::min<long>(samples / samples_per_block, blocks - 1));
+  const double inv_u0 = 1.0 / u0, spin_scale = 0.5 * diameter / u0;  // Ω = dω/(2U_0)
+  double* tot = &totals[static_cast<std::size_t>(block) * 3];
+  for (std::size_t p = 0; p < position.size(); ++p) {
+    const double z = position[p].z - z_wall;
+    int bin = static_cast<int>(std::floor(z / bin_width));
+    bin = std::clamp(bin, 0, bins - 1);
+    double* a = at(block, bin);
+    const Vec3 v = inv_u0 * velocity[p];
+    const Vec3 w = spin_scale * omega[p];
+    a[0] += 1.0;
+    const double vc[3] = {v.x, v.y, v.z}, wc[3] = {w.x, w.y, w.z};
+    for (int c = 0; c < 3; ++c) {
+      a[1 + c] += vc[c];
+      a[4 + c] += vc[c] * vc[c];
+      a[7 + c] += wc[c];
+      a[10 + c] += wc[c] * wc[c];
+    }
+    tot[0] += 1.0;
+    tot[1] += norm2(v);
+    tot[2] += contact::kInertiaFactor * norm2(w);
+  }
+  ++block_samples[block];
+  ++samples;
+}
+
+namespace {
+
+ProfileRow row_from(const double* a, double z, double samples, const Scene& scene) {
+  ProfileRow r;
+  r.z = z;
+  r.count = a[0];
+  const double d = scene.law.diameter;
+  r.volume_fraction = samples > 0 ? a[0] / samples * (std::numbers::pi / 6.0 * d * d * d) /
+                                        (scene.base_length * scene.base_length * scene.bin_width)
+                                  : 0.0;
+  if (a[0] <= 0) return r;
+  for (int c = 0; c < 3; ++c) {
+    r.mean_v[c] = a[1 + c] / a[0];
+    r.T[c] = 0.5 * std::max(0.0, a[4 + c] / a[0] - r.mean_v[c] * r.mean_v[c]);
+    r.mean_omega[c] = a[7 + c] / a[0];
+    r.TR[c] = 0.5 * contact::kInertiaFactor * std::max(0.0, a[10 + c] / a[0] - r.mean_omega[c] * r.mean_omega[c]);
+  }
+  return r;
+}
+
+std::vector<ProfileRow> profile_of(const Sampler& s, const Scene& scene, int block /* −1: all */) {
+  std::vector<ProfileRow> rows(s.bins);
+  std::vector<double> sum(kBinFields);
+  double samples = 0;
+  for (int b = 0; b < s.blocks; ++b)
+    if (block < 0 || b == block) samples += static_cast<double>(s.block_samples[b]);
+  for (int k = 0; k < s.bins; ++k) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    for (int b = 0; b < s.blocks; ++b) {
+      if (block >= 0 && b != block) continue;
+      const double* a = s.at(b, k);
+      for (int f = 0; f < kBinFields; ++f) sum[f] += a[f];
+    }
+    rows[k] = row_from(sum.data(), scene.wall_min() * 0 + (k + 0.5) * s.bin_width, samples, scene);
+  }
+  return rows;
+}
+
+struct HeightAverage {
+  double ke_t = 0, ke_r = 0;
+};
+
+// (1/h)∫_0^h: the mean over the bins below h that hold particles (uniform weight = dz/h).
+HeightAverage height_average(const std::vector<ProfileRow>& rows, double h) {
+  HeightAverage out;
+  int n = 0;
+  for (const auto& r : rows) {
+    if (r.z >= h) break;
+    if (r.count <= 1) continue;
+    out.ke_t += r.T[0] + r.T[1] + r.T[2];
+    out.ke_r += r.TR[0] + r.TR[1] + r.TR[2];
+    ++n;
+  }
+  if (n) {
+    out.ke_t /= n;
+    out.ke_r /= n;
+  }
+  return out;
+}
+
+// Weighted least squares of ln φ on z over [lo, hi]; returns the slope (NaN if too few bins).
+double log_slope(const std::vector<ProfileRow>& rows, int lo, int hi) {
+  double sw = 0, sz = 0, sy = 0, szz = 0, szy = 0;
+  int used = 0;
+  for (int k = lo; k <= hi; ++k) {
+    const auto& r = rows[k];
+    if (r.count <= 0 || r.volume_fraction <= 0) continue;
+    const double w = r.count, y = std::log(r.volume_fraction);
+    sw += w;
+    sz += w * r.z;
+    sy += w * y;
+    szz += w * r.z * r.z;
+    szy += w * r.z * y;
+    ++used;
+  }
+  if (used < 3) return std::nan("");
+  const double det = sw * szz - sz * sz;
+  return det > 0 ? (sw * szy - sz * sy) / det : std::nan("");
+}
+
+void mean_stderr(const std::vector<double>& x, double& mean, double& stderr_out) {
+  mean = 0;
+  stderr_out = 0;
+  if (x.empty()) return;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  if (x.size() < 2) return;
+  double var = 0;
+  for (double v : x) var += (v - mean) * (v - mean);
+  var /= static_cast<double>(x.size() - 1);
+  stderr_out = std::sqrt(var / static_cast<double>(x.size()));
+}
+
+}  // namespace
+
+BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interval, double median_beta) {
+  BedStatistics st;
+  st.samples = s.samples;
+  st.sampled_time = static_cast<double>(s.samples) * sample_interval;
+  st.profile = profile_of(s, scene, -1);
+  if (s.samples == 0) return st;
+  // Bed height h: given, or the height below which 99% of the particle-samples lie.
+  double total = 0;
+  for (const auto& r : st.profile) total += r.count;
+  st.bed_height = scene.bed_height;
+  if (st.bed_height <= 0) {
+    double cum = 0;
+    for (const auto& r : st.profile) {
+      cum += r.count;
+      if (cum >= 0.99 * total) {
+        st.bed_height = r.z + 0.5 * s.bin_width;
+        break;
+      }
+    }
+  }
+  const auto all = height_average(st.profile, st.bed_height);
+  st.KE_T = all.ke_t;
+  st.KE_R = all.ke_r;
+  st.K = all.ke_r > 0 ? all.ke_t / all.ke_r : std::nan("");
+  double tot_n = 0, tot_t = 0, tot_r = 0;
+  for (int b = 0; b < s.blocks; ++b) {
+    tot_n += s.totals[b * 3];
+    tot_t += s.totals[b * 3 + 1];
+    tot_r += s.totals[b * 3 + 2];
+  }
+  st.K_number_weighted = tot_r > 0 ? tot_t / tot_r : std::nan("");
+
+  // T_o fit range on the whole-run profile.
+  int peak = 0;
+  for (int k = 0; k < s.bins; ++k)
+    if (st.profile[k].volume_fraction > st.profile[peak].volume_fraction) peak = k;
+  const double phi_max = st.profile[peak].volume_fraction;
+  int lo = peak;
+  while (lo < s.bins - 1 && st.profile[lo].volume_fraction >= scene.fit_min_fraction * phi_max) ++lo;
+  int hi = lo;
+  while (hi + 1 < s.bins && st.profile[hi + 1].count >= static_cast<double>(scene.fit_min_count)) ++hi;
+  st.fit_z_min = st.profile[lo].z;
+  st.fit_z_max = st.profile[hi].z;
+  const double g = scene.gravity;
+  const double slope = log_slope(st.profile, lo, hi);
+  st.T_o_fit = slope < 0 ? -g / slope : std::nan("");
+  {
+    double wsum = 0, ratio = 0;
+    for (int k = lo; k <= hi; ++k) {
+      const auto& r = st.profile[k];
+      const double t = r.T[0] + r.T[1] + r.T[2];
+      if (r.count <= 0 || t <= 0) continue;
+      ratio += r.count * (r.TR[0] + r.TR[1] + r.TR[2]) / t;
+      wsum += r.count;
+    }
+    st.T_Ro_over_T_o = wsum > 0 ? ratio / wsum : 0.0;
+  }
+
+  // Per-block values for the standard errors.
+  std::vector<double> ket, ker, k, kn, to;
+  for (int b = 0; b < s.blocks; ++b) {
+    if (s.block_samples[b] == 0) continue;
+    const auto rows = profile_of(s, scene, b);
+    const auto h = height_average(rows, st.bed_height);
+    ket.push_back(h.ke_t);
+    ker.push_back(h.ke_r);
+    if (h.ke_r > 0) k.push_back(h.ke_t / h.ke_r);
+    if (s.totals[b * 3 + 2] > 0) kn.push_back(s.totals[b * 3 + 1] / s.totals[b * 3 + 2]);
+    const double sl = log_slope(rows, lo, hi);
+    if (sl < 0) to.push_back(-g / sl);
+  }
+  st.blocks_used = static_cast<int>(ket.size());
+  double m;
+  mean_stderr(ket, m, st.KE_T_stderr);
+  mean_stderr(ker, m, st.KE_R_stderr);
+  mean_stderr(k, m, st.K_stderr);
+  mean_stderr(kn, m, st.K_number_weighted_stderr);
+  mean_stderr(to, m, st.T_o_fit_stderr);
+
+  const double u0 = scene.base_velocity(), e = scene.law.e_n, nd2 = scene.number_density;
+  const double ih = contact::kInertiaFactor, b2 = 1.0 - median_beta * median_beta;
+  const double pref = std::sqrt(2.0) * u0 * u0 / (std::numbers::pi * nd2);
+  st.T_o_eq6 = pref / (1.0 - e * e);
+  st.T_o_eq7 = pref / ((1.0 - e * e) + b2);
+  st.T_o_eq8 = pref / ((1.0 - e * e) + ih / (1.0 + ih) * b2 + st.T_Ro_over_T_o * b2 / (1.0 + ih));
+  return st;
+}
+
+namespace {
+// Quartiles by linear interpolation (type 7); x is reordered.
+void quartiles(std::vector<double>& x, double out[3]) {
+  if (x.empty()) {
+    out[0] = out[1] = out[2] = std::nan("");
+    return;
+  }
+  std::sort(x.begin(), x.end());
+  for (int q = 1; q <= 3; ++q) {
+    const double pos = 0.25 * q * static_cast<double>(x.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(pos);
+    const double frac = pos - static_cast<double>(i);
+    out[q - 1] = i + 1 < x.size() ? x[i] * (1 - frac) + x[i + 1] * frac : x[i];
+  }
+}
+}  // namespace
+
+ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, long contacts) {
+  ContactStatistics cs;
+  cs.contacts = contacts;
+  cs.recorded = static_cast<long>(records.size());
+  std::vector<double> de, ex, th, be;
+  long gross = 0, stick = 0, slip = 0;
+  for (const auto& r : records) {
+    if (!r.binary) continue;
+    ++cs.binary;
+    if (r.j < 0) continue;
+    ++cs.pair_binary;
+    de.push_back(r.delta_E);
+    ex.push_back(r.exchange);
+    th.push_back(r.theta);
+    be.push_back(r.beta);
+    switch (r.regime) {
+      case collision::Regime::gross_sliding: ++gross; break;
+      case collision::Regime::sticking: ++stick; break;
+      case collision::Regime::stick_slip: ++slip; break;
+    }
+  }
+  quartiles(de, cs.q[0]);
+  quartiles(ex, cs.q[1]);
+  quartiles(th, cs.q[2]);
+  quartiles(be, cs.q[3]);
+  const double n = static_cast<double>(cs.pair_binary);
+  if (n > 0) {
+    cs.gross_sliding_fraction = gross / n;
+    cs.sticking_fraction = stick / n;
+    cs.stick_slip_fraction = slip / n;
+  }
+  return cs;
+}
+
+}  // namespace stickslip::bulk

@@ -1,0 +1,76 @@
+#pragma once
+// Profile accumulation and the bed statistics (bulk/README.md "Outputs"): vertical profiles of
+// T_i and T_R,i in the paper's normalisation (v/U_0, Ω = dω/(2U_0)), the solid volume fraction,
+// bed-height averages KE_T, KE_R, K = KE_T/KE_R with block-averaged standard errors, and T_o
+// from the exponential tail of the volume fraction (slope −g z/T_o) against eqs. (6)–(8).
+#include <vector>
+
+#include "bulk/contacts.hpp"
+#include "bulk/scene.hpp"
+
+namespace stickslip::bulk {
+
+// Per bin and block: count, Σv_i, Σv_i², ΣΩ_i, ΣΩ_i² (i = x, y, z), normalised velocities.
+inline constexpr int kBinFields = 13;
+
+struct Sampler {
+  int bins = 0;
+  int blocks = 0;
+  double bin_width = 0.0;
+  long samples_per_block = 1;
+  long samples = 0;
+  std::vector<double> acc;  // [block][bin][field]
+  std::vector<long> block_samples;
+  std::vector<double> totals;  // [block][3]: particle-samples, Σ|v|², Σ Î|Ω|² (number-weighted K)
+
+  void init(const Scene& s, long planned_samples);
+  // One configuration: z measured from the wall at z_wall; v, ω in simulation units.
+  void add(const std::vector<Vec3>& position, const std::vector<Vec3>& velocity, const std::vector<Vec3>& omega,
+           double z_wall, double u0, double diameter);
+  double* at(int block, int bin) { return &acc[(static_cast<std::size_t>(block) * bins + bin) * kBinFields]; }
+  const double* at(int block, int bin) const {
+    return &acc[(static_cast<std::size_t>(block) * bins + bin) * kBinFields];
+  }
+};
+
+struct ProfileRow {
+  double z = 0.0;          // bin centre, from the vibrating base [d]
+  double count = 0.0;      // particle-samples in the bin
+  double T[3] = {0, 0, 0};   // T_i = ½⟨(v_i − ⟨v_i⟩)²⟩, v in U_0
+  double TR[3] = {0, 0, 0};  // T_R,i = (Î/2)⟨(Ω_i − ⟨Ω_i⟩)²⟩, Ω = dω/(2U_0)
+  double mean_v[3] = {0, 0, 0};
+  double mean_omega[3] = {0, 0, 0};
+  double volume_fraction = 0.0;
+};
+
+struct BedStatistics {
+  std::vector<ProfileRow> profile;
+  long samples = 0;
+  int blocks_used = 0;
+  double sampled_time = 0.0;
+  double bed_height = 0.0;              // h of the height averages
+  double KE_T = 0, KE_T_stderr = 0;     // (1/h)∫(T_x + T_y + T_z) dz
+  double KE_R = 0, KE_R_stderr = 0;     // (1/h)∫(T_R,x + T_R,y + T_R,z) dz
+  double K = 0, K_stderr = 0;           // KE_T/KE_R
+  double K_number_weighted = 0, K_number_weighted_stderr = 0;  // Σ½|v|²/Σ(Î/2)|Ω|² over particles
+  // T_o (dimensional, g d units; = ⟨v_z²⟩ of the barometric tail) from ln φ = c − g z/T_o.
+  double T_o_fit = 0, T_o_fit_stderr = 0, fit_z_min = 0, fit_z_max = 0;
+  double T_o_eq6 = 0;   // √2 U_0²/(π Nd²(1 − e_n²))
+  double T_o_eq7 = 0;   // √2 U_0²/(π Nd²[(1 − e_n²) + (1 − β²)]), β = median binary pair β
+  double T_o_eq8 = 0;   // with Î/(1+Î)(1 − β²) + (T_R,o/T_o)(1 − β²)/(1+Î)
+  double T_Ro_over_T_o = 0;  // from the profile at the top of the fit range
+};
+
+struct ContactStatistics {
+  long contacts = 0;             // all contacts that ended in sampling stages
+  long recorded = 0;             // those with a record (≤ max_contact_records)
+  long binary = 0;
+  double q[4][3] = {};           // quartiles (Q1, Q2, Q3) of ΔE, E_exch, Θ, β over binary pair contacts
+  double gross_sliding_fraction = 0, sticking_fraction = 0, stick_slip_fraction = 0;  // binary contacts
+  long pair_binary = 0;
+};
+
+BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interval, double median_beta);
+ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, long contacts);
+
+}  // namespace stickslip::bulk

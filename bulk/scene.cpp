@@ -1,0 +1,313 @@
+#include "bulk/scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+namespace stickslip::bulk {
+
+using contact::ParameterError;
+using nlohmann::json;
+
+long Scene::particle_count() const {
+  return std::lround(number_density * base_length * base_length);
+}
+
+double Scene::base_velocity() const { return 2.0 * std::numbers::pi * amplitude * frequency; }
+
+double Scene::contact_time() const {
+  return contact::timescales(law, tc_contact).contact_duration(law.end_rule);
+}
+
+double Scene::dt(const Stage& s) const { return contact_time() / s.steps_per_tc; }
+
+double Scene::wall_position(double t) const {
+  const double phase = 2.0 * std::numbers::pi * frequency * t;
+  return wall_motion == WallMotion::sine ? amplitude * std::sin(phase) : amplitude * (1.0 - std::cos(phase));
+}
+
+double Scene::wall_velocity(double t) const {
+  const double omega = 2.0 * std::numbers::pi * frequency;
+  const double phase = omega * t;
+  return wall_motion == WallMotion::sine ? amplitude * omega * std::cos(phase) : amplitude * omega * std::sin(phase);
+}
+
+double Scene::wall_min() const { return wall_motion == WallMotion::sine ? -amplitude : 0.0; }
+double Scene::wall_max() const { return wall_motion == WallMotion::sine ? amplitude : 2.0 * amplitude; }
+
+double Scene::total_time() const {
+  double t = 0;
+  for (const auto& s : stages) t += s.duration;
+  return t;
+}
+
+Scene default_scene() {
+  Scene s;
+  s.law.k_n = 1.0e8;
+  s.law.kappa = 2.0 / 7.0;
+  s.law.e_n = 0.95;
+  s.law.mu = 0.5;
+  s.stages = {Stage{"equilibrate", 20.0, 10.0, false}, Stage{"sample", 5.0, 100.0, true}};
+  return s;
+}
+
+std::string_view to_string(WallMotion m) { return m == WallMotion::sine ? "sine" : "wiggle"; }
+
+namespace {
+
+WallMotion wall_motion_from_string(const std::string& s) {
+  if (s == "sine") return WallMotion::sine;
+  if (s == "wiggle") return WallMotion::wiggle;
+  throw ParameterError("wall_motion", s, "sine | wiggle");
+}
+
+contact::DampingInput damping_input_from_string(const std::string& s) {
+  if (s == "restitution") return contact::DampingInput::restitution;
+  if (s == "gamma_per_unit_mass") return contact::DampingInput::gamma_per_unit_mass;
+  throw ParameterError("law.damping_input", s, "restitution | gamma_per_unit_mass");
+}
+
+// Reads j[key] into out with a clear error for a wrong type.
+template <class T>
+void read(const json& j, const char* key, T& out, const std::string& prefix = "") {
+  const auto it = j.find(key);
+  if (it == j.end()) return;
+  try {
+    out = it->template get<T>();
+  } catch (const json::exception&) {
+    throw ParameterError(prefix + key, it->dump(), "a value of the documented type (see bulk/README.md)");
+  }
+}
+
+void reject_unknown(const json& j, const json& known, const std::string& prefix) {
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!known.contains(it.key()))
+      throw ParameterError(prefix + it.key(), it.value().dump(), "a known scene key (see bulk/README.md)");
+}
+
+}  // namespace
+
+json to_json(const Scene& s) {
+  json law = {{"k_n", s.law.k_n},
+              {"kappa", s.law.kappa},
+              {"e_n", s.law.e_n},
+              {"mu", s.law.mu},
+              {"gamma_t_ratio", s.law.gamma_t_ratio},
+              {"end_rule", std::string(contact::to_string(s.law.end_rule))},
+              {"damping_input", std::string(contact::to_string(s.law.damping_input))},
+              {"gamma_n", s.law.gamma_n},
+              {"gamma_n_wall", s.gamma_n_wall},
+              {"mass", s.law.mass},
+              {"diameter", s.law.diameter}};
+  json stages = json::array();
+  for (const auto& st : s.stages)
+    stages.push_back({{"name", st.name}, {"duration", st.duration}, {"steps_per_tc", st.steps_per_tc}, {"sample", st.sample}});
+  return {{"number_density", s.number_density},
+          {"base_length", s.base_length},
+          {"amplitude", s.amplitude},
+          {"frequency", s.frequency},
+          {"wall_motion", std::string(to_string(s.wall_motion))},
+          {"top_wall_height", s.top_wall_height},
+          {"gravity", s.gravity},
+          {"law", law},
+          {"tc_contact", std::string(contact::to_string(s.tc_contact))},
+          {"stages", stages},
+          {"sample_interval", s.sample_interval},
+          {"bin_width", s.bin_width},
+          {"blocks", s.blocks},
+          {"bed_height", s.bed_height},
+          {"fit_min_fraction", s.fit_min_fraction},
+          {"fit_min_count", s.fit_min_count},
+          {"max_contact_records", s.max_contact_records},
+          {"seed", s.seed},
+          {"initial_spacing", s.initial_spacing},
+          {"initial_speed", s.initial_speed},
+          {"initial_energy_ratio", s.initial_energy_ratio},
+          {"skin", s.skin},
+          {"checkpoint_interval", s.checkpoint_interval}};
+}
+
+Scene scene_from_json(const json& j) {
+  if (!j.is_object()) throw ParameterError("scene", j.dump(), "a JSON object");
+  Scene s = default_scene();
+  const json known = to_json(s);
+  reject_unknown(j, known, "");
+  read(j, "number_density", s.number_density);
+  read(j, "base_length", s.base_length);
+  read(j, "amplitude", s.amplitude);
+  read(j, "frequency", s.frequency);
+  std::string text;
+  if (j.contains("wall_motion")) {
+    read(j, "wall_motion", text);
+    s.wall_motion = wall_motion_from_string(text);
+  }
+  read(j, "top_wall_height", s.top_wall_height);
+  read(j, "gravity", s.gravity);
+  if (j.contains("law")) {
+    const json& l = j.at("law");
+    if (!l.is_object()) throw ParameterError("law", l.dump(), "a JSON object");
+    reject_unknown(l, known.at("law"), "law.");
+    read(l, "k_n", s.law.k_n, "law.");
+    read(l, "kappa", s.law.kappa, "law.");
+    read(l, "e_n", s.law.e_n, "law.");
+    read(l, "mu", s.law.mu, "law.");
+    read(l, "gamma_t_ratio", s.law.gamma_t_ratio, "law.");
+    if (l.contains("end_rule")) {
+      read(l, "end_rule", text, "law.");
+      s.law.end_rule = contact::end_rule_from_string(text);
+    }
+    if (l.contains("damping_input")) {
+      read(l, "damping_input", text, "law.");
+      s.law.damping_input = damping_input_from_string(text);
+    }
+    read(l, "gamma_n", s.law.gamma_n, "law.");
+    read(l, "gamma_n_wall", s.gamma_n_wall, "law.");
+    read(l, "mass", s.law.mass, "law.");
+    read(l, "diameter", s.law.diameter, "law.");
+  }
+  if (j.contains("tc_contact")) {
+    read(j, "tc_contact", text);
+    s.tc_contact = contact::contact_kind_from_string(text);
+  }
+  if (j.contains("stages")) {
+    const json& st = j.at("stages");
+    if (!st.is_array() || st.empty()) throw ParameterError("stages", st.dump(), "a non-empty array of stages");
+    s.stages.clear();
+    const json known_stage = to_json(default_scene()).at("stages").at(0);
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const std::string prefix = "stages." + std::to_string(i) + ".";
+      if (!st[i].is_object()) throw ParameterError(prefix.substr(0, prefix.size() - 1), st[i].dump(), "a JSON object");
+      reject_unknown(st[i], known_stage, prefix);
+      Stage stage;
+      read(st[i], "name", stage.name, prefix);
+      read(st[i], "duration", stage.duration, prefix);
+      read(st[i], "steps_per_tc", stage.steps_per_tc, prefix);
+      read(st[i], "sample", stage.sample, prefix);
+      s.stages.push_back(stage);
+    }
+  }
+  read(j, "sample_interval", s.sample_interval);
+  read(j, "bin_width", s.bin_width);
+  read(j, "blocks", s.blocks);
+  read(j, "bed_height", s.bed_height);
+  read(j, "fit_min_fraction", s.fit_min_fraction);
+  read(j, "fit_min_count", s.fit_min_count);
+  read(j, "max_contact_records", s.max_contact_records);
+  read(j, "seed", s.seed);
+  read(j, "initial_spacing", s.initial_spacing);
+  read(j, "initial_speed", s.initial_speed);
+  read(j, "initial_energy_ratio", s.initial_energy_ratio);
+  read(j, "skin", s.skin);
+  read(j, "checkpoint_interval", s.checkpoint_interval);
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ParameterError("scene", path, "a readable JSON scene file");
+  json j;
+  try {
+    j = json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    throw ParameterError("scene", path, std::string("valid JSON (") + e.what() + ")");
+  }
+  return scene_from_json(j);
+}
+
+void apply_setting(json& scene_json, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ParameterError("--set", assignment, "key=value with key a dotted scene path, e.g. law.mu=0.5");
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;
+  }
+  json* node = &scene_json;
+  std::stringstream path(key);
+  std::string part;
+  std::vector<std::string> parts;
+  while (std::getline(path, part, '.')) parts.push_back(part);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    json* next = nullptr;
+    if (node->is_object() && node->contains(p)) {
+      next = &(*node)[p];
+    } else if (node->is_array() && !p.empty() && p.find_first_not_of("0123456789") == std::string::npos &&
+               std::stoul(p) < node->size()) {
+      next = &(*node)[std::stoul(p)];
+    }
+    if (!next) throw ParameterError(key, text, "a known scene key (see bulk/README.md or bulk/scenes/default.json)");
+    node = next;
+  }
+  if (node->is_number() && !value.is_number()) throw ParameterError(key, text, "a number");
+  if (node->is_boolean() && !value.is_boolean()) throw ParameterError(key, text, "true | false");
+  if (node->is_number_integer() && value.is_number_float()) throw ParameterError(key, text, "an integer");
+  *node = value;
+}
+
+void validate(const Scene& s) {
+  auto require = [](const std::string& name, double v, bool ok, const std::string& allowed) {
+    if (!std::isfinite(v) || !ok) throw ParameterError(name, v, allowed);
+  };
+  contact::validate(s.law);  // names law fields (k_n, kappa, e_n, mu, ...)
+  require("number_density", s.number_density, s.number_density > 0 && s.number_density <= 50, "(0, 50]");
+  require("base_length", s.base_length, s.base_length >= 3 * s.law.diameter && s.base_length <= 1000,
+          "[3 d, 1000]");
+  const long n = s.particle_count();
+  if (n < 1 || n > 10000000) throw ParameterError("number_density", s.number_density, "N = Nd² L² in [1, 1e7]");
+  require("amplitude", s.amplitude, s.amplitude >= 0 && s.amplitude <= 10, "[0, 10] d");
+  require("frequency", s.frequency, s.frequency >= 0 && s.frequency <= 1000, "[0, 1000]");
+  require("gravity", s.gravity, s.gravity >= 0 && s.gravity <= 1000, "[0, 1000]");
+  require("law.diameter", s.law.diameter, s.law.diameter == 1.0, "1 (reduced units d = 1)");
+  require("law.mass", s.law.mass, s.law.mass == 1.0, "1 (reduced units m = 1)");
+  require("law.gamma_n_wall", s.gamma_n_wall, s.gamma_n_wall < 0 || s.gamma_n_wall < 2.0 * std::sqrt(s.law.k_n),
+          "< 0 (use the pair's) or below critical damping 2 sqrt(k_n/m)");
+  const double cells_x = s.base_length / (s.law.diameter + s.skin);
+  require("skin", s.skin, s.skin > 0 && s.skin <= 2.0 && cells_x >= 3.0, "(0, 2] d and L/(d + skin) >= 3");
+  double n_layers = 0;
+  {
+    const double per_row = std::floor(s.base_length / s.initial_spacing);
+    require("initial_spacing", s.initial_spacing, s.initial_spacing >= 1.05 * s.law.diameter && per_row >= 1,
+            "[1.05 d, L]");
+    n_layers = std::ceil(double(n) / (per_row * per_row));
+  }
+  const double top = s.wall_max() + s.law.diameter + n_layers * s.initial_spacing;
+  require("top_wall_height", s.top_wall_height, s.top_wall_height > top,
+          "> " + std::to_string(top) + " (above the initial lattice)");
+  require("initial_speed", s.initial_speed, s.initial_speed >= 0 && s.initial_speed <= 100, "[0, 100] U_0");
+  require("initial_energy_ratio", s.initial_energy_ratio, s.initial_energy_ratio > 0, "> 0 (KE_T/KE_R at t = 0)");
+  if (s.stages.empty()) throw ParameterError("stages", "[]", "at least one stage");
+  // Velocity Verlet is stable for ω_max dt < 2 (collision/verlet.cpp); require a margin.
+  for (std::size_t i = 0; i < s.stages.size(); ++i) {
+    const Stage& st = s.stages[i];
+    const std::string prefix = "stages." + std::to_string(i) + ".";
+    require(prefix + "duration", st.duration, st.duration >= 0 && st.duration <= 1e7, "[0, 1e7]");
+    require(prefix + "steps_per_tc", st.steps_per_tc, st.steps_per_tc >= 5 && st.steps_per_tc <= 1e5, "[5, 1e5]");
+  }
+  require("sample_interval", s.sample_interval, s.sample_interval > 0, "> 0");
+  require("bin_width", s.bin_width, s.bin_width >= 0.01 && s.bin_width <= 100, "[0.01, 100] d");
+  require("blocks", s.blocks, s.blocks >= 2 && s.blocks <= 1000, "[2, 1000]");
+  require("bed_height", s.bed_height, s.bed_height >= 0 && s.bed_height <= s.top_wall_height, "[0, H] (0: automatic)");
+  require("fit_min_fraction", s.fit_min_fraction, s.fit_min_fraction > 0 && s.fit_min_fraction < 1, "(0, 1)");
+  require("fit_min_count", double(s.fit_min_count), s.fit_min_count >= 1, ">= 1");
+  require("max_contact_records", double(s.max_contact_records), s.max_contact_records >= 0, ">= 0");
+  require("checkpoint_interval", s.checkpoint_interval, s.checkpoint_interval >= 0, ">= 0 (0: only at the end)");
+}
+
+void set_total_time(Scene& s, double total) {
+  if (!std::isfinite(total) || total <= 0) throw ParameterError("--time", total, "> 0");
+  const double now = s.total_time();
+  if (now <= 0) {
+    s.stages.back().duration = total;
+    return;
+  }
+  for (auto& st : s.stages) st.duration *= total / now;
+}
+
+}  // namespace stickslip::bulk

@@ -1,0 +1,96 @@
+#pragma once
+// The vibrated-bed scene as plain data (bulk/README.md "Scene"): everything a run needs, read
+// from a JSON file (bulk/scenes/default.json is the reference paper's scene), overridden by
+// `--set key=value`, validated before anything is written.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "contact/lsd_parameters.hpp"
+
+namespace stickslip::bulk {
+
+// Motion of the bottom wall: z_w(t) = A sin 2πft (paper) or LAMMPS's wiggle A(1 − cos 2πft).
+enum class WallMotion { sine, wiggle };
+
+// One stage of the stage plan: run `duration` at dt = t_c/steps_per_tc, sampling or not.
+struct Stage {
+  std::string name = "sample";
+  double duration = 1.0;       // simulated time [√(d/g)]
+  double steps_per_tc = 100.0; // dt = t_c / steps_per_tc
+  bool sample = true;          // accumulate profiles and record contacts in this stage
+};
+
+struct Scene {
+  // Geometry and driving.
+  double number_density = 4.0;  // Nd², particles per unit base area (d = 1); N = round(Nd² L²)
+  double base_length = 20.0;    // L: periodic base L × L
+  double amplitude = 0.5;       // A [d]
+  double frequency = 2.26;      // f [√(g/d)]
+  WallMotion wall_motion = WallMotion::sine;
+  double top_wall_height = 1000.0;  // H [d]; in the force loop only while a particle can reach it
+  double gravity = 1.0;             // g
+
+  // Contact law (the same LsdParameters the impact solver takes).
+  contact::LsdParameters law;
+  double gamma_n_wall = -1.0;  // gamma_per_unit_mass only: the wall's γ_n (< 0: the pair's)
+  contact::ContactKind tc_contact = contact::ContactKind::pair;  // whose t_c sets dt
+
+  std::vector<Stage> stages;   // the stage plan; default: equilibrate at t_c/10, sample at t_c/100
+
+  // Sampling.
+  double sample_interval = 0.01;  // simulated time between samples
+  double bin_width = 0.5;         // profile bin [d], z from the vibrating base
+  int blocks = 10;                // blocks for the block-averaged standard errors
+  double bed_height = 0.0;        // h of KE_T, KE_R; 0: the height below which 99% of samples lie
+  double fit_min_fraction = 0.3;  // T_o fit starts where φ falls below this fraction of its peak
+  long fit_min_count = 50;        // ... and stops at the last bin with this many samples
+  long max_contact_records = 50000;  // contacts stored for contacts.csv (all are counted)
+
+  // Initial state.
+  std::uint64_t seed = 1;
+  double initial_spacing = 1.5;     // lattice spacing of the initial placement [d]
+  double initial_speed = 1.0;       // rms speed of the initial velocities [U_0]
+  double initial_energy_ratio = 1.0;  // K_o = KE_T/KE_R at t = 0 (ignored when μ = 0: no rotation)
+
+  // Neighbour search.
+  double skin = 0.2;  // Verlet skin [d]; rebuilt when a particle has moved more than skin/2
+
+  // Long runs.
+  double checkpoint_interval = 0.0;  // simulated time between checkpoints; 0: only at the end
+
+  long particle_count() const;
+  double base_velocity() const;   // U_0 = 2πAf
+  double dt(const Stage& s) const;    // t_c/steps_per_tc of tc_contact
+  double contact_time() const;    // t_c of tc_contact and the end rule
+  double wall_position(double t) const;
+  double wall_velocity(double t) const;
+  double wall_min() const;        // lowest and highest wall positions over a period
+  double wall_max() const;
+  double total_time() const;
+};
+
+Scene default_scene();
+
+std::string_view to_string(WallMotion m);
+
+nlohmann::json to_json(const Scene& s);
+// Strict: an unknown key or a wrong type is a ParameterError naming it.
+Scene scene_from_json(const nlohmann::json& j);
+
+// Reads a scene file (JSON) on top of the defaults.
+Scene load_scene(const std::string& path);
+
+// Applies `key=value` (key: dotted path into the scene JSON, e.g. law.mu or stages.1.duration;
+// value parsed as JSON, else taken as a string). Throws ParameterError for an unknown key.
+void apply_setting(nlohmann::json& scene_json, const std::string& assignment);
+
+// Throws contact::ParameterError naming the first bad parameter and its allowed range.
+void validate(const Scene& s);
+
+// Scales every stage's duration so that the plan lasts `total` (`--time T`).
+void set_total_time(Scene& s, double total);
+
+}  // namespace stickslip::bulk
