@@ -82,15 +82,89 @@ struct Reader {
   }
 };
 
-// ContactRecord holds enums and PODs only.
-static_assert(std::is_trivially_copyable_v<ContactRecord>);
+// Structs with padding are written field by field, so that the bytes (and the checksum) depend
+// only on the state: two identical runs give identical checkpoints.
+void put_state(Writer& w, const collision::BodyState& b) {
+  w.put(b.v_i);
+  w.put(b.v_j);
+  w.put(b.omega_i);
+  w.put(b.omega_j);
+}
+void get_state(Reader& r, collision::BodyState& b) {
+  r.get(b.v_i);
+  r.get(b.v_j);
+  r.get(b.omega_i);
+  r.get(b.omega_j);
+}
+void put_record(Writer& w, const ContactRecord& c) {
+  w.put<std::int32_t>(c.i);
+  w.put<std::int32_t>(c.j);
+  w.put(c.t_start);
+  w.put(c.t_end);
+  w.put(c.normal);
+  put_state(w, c.pre);
+  put_state(w, c.post);
+  w.put<std::uint8_t>(c.binary);
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(c.regime));
+  for (double v : {c.sliding_fraction, c.impact_angle_deg, c.e_n, c.beta, c.delta_E, c.exchange, c.theta,
+                   c.delta_translational, c.delta_rotational, c.speed})
+    w.put(v);
+}
+void get_record(Reader& r, ContactRecord& c) {
+  c.i = r.get<std::int32_t>();
+  c.j = r.get<std::int32_t>();
+  r.get(c.t_start);
+  r.get(c.t_end);
+  r.get(c.normal);
+  get_state(r, c.pre);
+  get_state(r, c.post);
+  c.binary = r.get<std::uint8_t>() != 0;
+  c.regime = static_cast<collision::Regime>(r.get<std::uint8_t>());
+  for (double* v : {&c.sliding_fraction, &c.impact_angle_deg, &c.e_n, &c.beta, &c.delta_E, &c.exchange, &c.theta,
+                    &c.delta_translational, &c.delta_rotational, &c.speed})
+    r.get(*v);
+}
+void put_phases(Writer& w, const std::vector<collision::ContactPhase>& phases) {
+  w.put<std::uint64_t>(phases.size());
+  for (const auto& p : phases) {
+    w.put(p.t_start);
+    w.put(p.t_end);
+    w.put<std::uint8_t>(p.sliding);
+  }
+}
+void get_phases(Reader& r, std::vector<collision::ContactPhase>& phases) {
+  const auto n = r.get<std::uint64_t>();
+  r.need(n * 17);
+  phases.resize(n);
+  for (auto& p : phases) {
+    r.get(p.t_start);
+    r.get(p.t_end);
+    p.sliding = r.get<std::uint8_t>() != 0;
+  }
+}
+void put_clock(Writer& w, const RunClock& c) {
+  w.put<std::int32_t>(c.stage);
+  w.put(c.step_in_stage);
+  w.put(c.stage_start_time);
+  w.put(c.time);
+  w.put(c.total_steps);
+  w.put(c.next_checkpoint);
+}
+void get_clock(Reader& r, RunClock& c) {
+  c.stage = r.get<std::int32_t>();
+  r.get(c.step_in_stage);
+  r.get(c.stage_start_time);
+  r.get(c.time);
+  r.get(c.total_steps);
+  r.get(c.next_checkpoint);
+}
 
 }  // namespace
 
 std::string Bed::serialize() const {
   Writer w;
   w.put_string(to_json(scene_).dump());
-  w.put(clock_);
+  put_clock(w, clock_);
   w.put<std::int32_t>(n_);
   w.put_vector(x_);
   w.put_vector(v_);
@@ -114,9 +188,9 @@ std::string Bed::serialize() const {
   w.put_vector(top_record_);
   w.put<std::uint64_t>(active_.size());
   for (const auto& a : active_) {
-    w.put(a.rec);
+    put_record(w, a.rec);
     w.put(a.slip_direction);
-    w.put_vector(a.phases);
+    put_phases(w, a.phases);
     w.put(a.repulsive_end);
     w.put<std::uint8_t>(a.slip_reversed);
     w.put(a.slip_reversal_time);
@@ -125,7 +199,8 @@ std::string Bed::serialize() const {
   }
   w.put_vector(free_active_);
   w.put_vector(active_list_);
-  w.put_vector(records_);
+  w.put<std::uint64_t>(records_.size());
+  for (const auto& rec : records_) put_record(w, rec);
   w.put(contacts_ended_);
   w.put(builds_);
   w.put(sampler_.samples);
@@ -167,7 +242,7 @@ Bed Bed::deserialize(const std::string& bytes) {
   b.scene_ = scene_from_json(nlohmann::json::parse(r.get_string()));
   validate(b.scene_);
   b.init_coefficients();
-  r.get(b.clock_);
+  get_clock(r, b.clock_);
   b.n_ = r.get<std::int32_t>();
   r.get_vector(b.x_);
   r.get_vector(b.v_);
@@ -193,9 +268,9 @@ Bed Bed::deserialize(const std::string& bytes) {
   if (n_active > size) throw std::runtime_error("checkpoint is corrupt (active contacts)");
   b.active_.resize(n_active);
   for (auto& a : b.active_) {
-    r.get(a.rec);
+    get_record(r, a.rec);
     r.get(a.slip_direction);
-    r.get_vector(a.phases);
+    get_phases(r, a.phases);
     r.get(a.repulsive_end);
     a.slip_reversed = r.get<std::uint8_t>() != 0;
     r.get(a.slip_reversal_time);
@@ -204,7 +279,10 @@ Bed Bed::deserialize(const std::string& bytes) {
   }
   r.get_vector(b.free_active_);
   r.get_vector(b.active_list_);
-  r.get_vector(b.records_);
+  const auto n_records = r.get<std::uint64_t>();
+  if (n_records > size) throw std::runtime_error("checkpoint is corrupt (contact records)");
+  b.records_.resize(n_records);
+  for (auto& rec : b.records_) get_record(r, rec);
   r.get(b.contacts_ended_);
   r.get(b.builds_);
   b.sampler_.init(b.scene_, b.planned_samples());

@@ -7,3 +7,15 @@ endfunction()
 
 stickslip_test(test_contact contact/test_lsd_parameters.cpp contact/test_lsd_law.cpp)
 stickslip_test(test_collision collision/test_reference.cpp)
+
+# bulk/ (issue 4): the vibrated bed.
+stickslip_test(test_bulk bulk/test_bed.cpp)
+target_link_libraries(test_bulk PRIVATE stickslip_bulk)
+target_compile_definitions(test_bulk PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A bad --set value: clear error, non-zero exit, and no output directory left behind.
+add_test(NAME bed_cli_refuses_bad_set
+         COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.mu=-1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'mu' \"$1.err\" && test ! -e \"$1\""
+                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/bed_bad_set_out)
+add_test(NAME bed_cli_refuses_unknown_key
+         COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.muu=1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'law.muu' \"$1.err\" && test ! -e \"$1\""
+                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/bed_bad_key_out)

@@ -1,0 +1,146 @@
+// Physics and bookkeeping tests of the vibrated bed (bulk/), small scenes at small k_n.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "bulk/bed.hpp"
+#include "bulk/output.hpp"
+
+namespace stickslip::bulk {
+namespace {
+
+// Index of the first differing byte (or −1): keeps failure messages short.
+long first_difference(const std::string& a, const std::string& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (a[i] != b[i]) return static_cast<long>(i);
+  return a.size() == b.size() ? -1 : static_cast<long>(n);
+}
+
+// 50 spheres on a 5 d × 5 d base, k_n = 1e4 (t_c ≈ 0.022 √(d/g)), one stage.
+Scene small_scene(double mu, double e_n, double amplitude, double duration, double steps_per_tc = 20.0) {
+  Scene s = default_scene();
+  s.number_density = 2.0;
+  s.base_length = 5.0;
+  s.amplitude = amplitude;
+  s.law.k_n = 1.0e4;
+  s.law.mu = mu;
+  s.law.e_n = e_n;
+  s.top_wall_height = 100.0;
+  s.initial_spacing = 1.2;
+  s.stages = {Stage{"run", duration, steps_per_tc, true}};
+  s.sample_interval = 0.05;
+  s.blocks = 4;
+  return s;
+}
+
+TEST(BedScene, DefaultFileIsTheBuiltInDefault) {
+  const Scene file = load_scene(std::string(STICKSLIP_SOURCE_DIR) + "/bulk/scenes/default.json");
+  EXPECT_EQ(to_json(file), to_json(default_scene()));
+  EXPECT_EQ(file.particle_count(), 1600);
+}
+
+TEST(BedScene, BadSettingsAreRefusedWithTheirName) {
+  nlohmann::json j = to_json(default_scene());
+  EXPECT_THROW(apply_setting(j, "law.nonexistent=1"), contact::ParameterError);
+  EXPECT_THROW(apply_setting(j, "law.mu=abc"), contact::ParameterError);
+  EXPECT_THROW(apply_setting(j, "stages.7.duration=1"), contact::ParameterError);
+  apply_setting(j, "law.mu=-1");
+  try {
+    validate(scene_from_json(j));
+    FAIL() << "mu = -1 accepted";
+  } catch (const contact::ParameterError& e) {
+    EXPECT_EQ(e.name(), "mu");
+  }
+  j = to_json(default_scene());
+  apply_setting(j, "skin=0");
+  EXPECT_THROW(validate(scene_from_json(j)), contact::ParameterError);
+}
+
+// Frictionless, elastic (e_n = 1, μ = 0), fixed wall (A = 0): velocity Verlet conserves the total
+// energy (kinetic + gravitational + springs) up to its bounded O(dt²) oscillation.
+TEST(BedPhysics, FrictionlessElasticBedWithFixedWallConservesEnergy) {
+  Scene s = small_scene(0.0, 1.0, 0.0, 20.0, 50.0);
+  s.initial_speed = 0.0;
+  s.frequency = 0.0;
+  s.checkpoint_interval = 0.5;
+  Bed bed(s);
+  const double e0 = bed.total_energy();
+  double worst = 0;
+  bed.run([&](const Bed& b) { worst = std::max(worst, std::abs(b.total_energy() - e0) / std::abs(e0)); }, {});
+  worst = std::max(worst, std::abs(bed.total_energy() - e0) / std::abs(e0));
+  EXPECT_GT(bed.contacts_ended(), 100);  // the bed did collide
+  EXPECT_LT(worst, 1e-4) << "relative energy drift";
+  RecordProperty("relative_energy_error", std::to_string(worst));
+}
+
+// Pair forces are equal and opposite and a frictionless wall pushes along z only: the horizontal
+// momentum stays at its initial value (zero) to round-off; μ = 0 compiles rotation out: ω ≡ 0.
+TEST(BedPhysics, FrictionlessVibratedBedKeepsZeroHorizontalMomentumAndNoRotation) {
+  Scene s = small_scene(0.0, 0.9, 0.5, 10.0);
+  s.initial_energy_ratio = 0.5;  // ignored without friction
+  Bed bed(s);
+  const Vec3 p0 = bed.momentum();
+  EXPECT_LT(std::abs(p0.x) + std::abs(p0.y), 1e-12);
+  bed.run({}, {});
+  EXPECT_GT(bed.contacts_ended(), 100);
+  const Vec3 p = bed.momentum();
+  double scale = 0;
+  for (const auto& v : bed.velocity()) scale += norm(v);
+  EXPECT_LT(std::abs(p.x), 1e-12 * scale);
+  EXPECT_LT(std::abs(p.y), 1e-12 * scale);
+  for (const auto& w : bed.omega()) {
+    EXPECT_EQ(w.x, 0.0);
+    EXPECT_EQ(w.y, 0.0);
+    EXPECT_EQ(w.z, 0.0);
+  }
+}
+
+TEST(BedRun, SameSeedSameStateDifferentSeedDifferentState) {
+  Scene s = small_scene(0.5, 0.9, 0.5, 2.0);
+  Bed a(s), b(s);
+  a.run({}, {});
+  b.run({}, {});
+  EXPECT_EQ(first_difference(a.serialize(), b.serialize()), -1);
+  s.seed = 2;
+  Bed c(s);
+  c.run({}, {});
+  EXPECT_NE(first_difference(a.serialize(), c.serialize()), -1);
+}
+
+// Run to T versus run to T/2, checkpoint, restore, run to T: bitwise the same state (positions,
+// velocities, histories, samples, contact records), with friction and a stage change.
+TEST(BedRun, RestartContinuesBitwiseIdentically) {
+  Scene s = small_scene(0.5, 0.9, 0.5, 1.5);
+  s.stages = {Stage{"equilibrate", 1.0, 10.0, false}, Stage{"sample", 1.0, 20.0, true}};
+  Bed full(s);
+  full.run({}, {});
+  Bed first(s);
+  EXPECT_FALSE(first.run({}, {}, 1.3));
+  const std::string bytes = first.serialize();
+  Bed resumed = Bed::deserialize(bytes);
+  EXPECT_TRUE(resumed.run({}, {}));
+  EXPECT_GT(full.contact_records().size(), 10u);
+  EXPECT_EQ(first_difference(full.serialize(), resumed.serialize()), -1);
+}
+
+TEST(BedRun, CorruptCheckpointIsRefused) {
+  Bed bed(small_scene(0.5, 0.9, 0.5, 0.2));
+  bed.run({}, {});
+  const std::string good = bed.serialize();
+  EXPECT_NO_THROW(Bed::deserialize(good));
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x10;
+  EXPECT_THROW(Bed::deserialize(flipped), std::runtime_error);
+  EXPECT_THROW(Bed::deserialize(good.substr(0, good.size() - 9)), std::runtime_error);
+  std::string magic = good;
+  magic[0] = 'X';
+  EXPECT_THROW(Bed::deserialize(magic), std::runtime_error);
+  std::string version = good;
+  version[8] = 99;
+  EXPECT_THROW(Bed::deserialize(version), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
