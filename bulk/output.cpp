@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -207,7 +208,43 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
       "contact quartiles are over recorded binary pair contacts; energies in m U_0^2"};
   (void)safe;
 
-  // Write all three under temporary names, then rename together.
+  // beta_table.csv: the impact solver's β at the same integrator and dt (velocity Verlet at the
+  // last sampling stage's t_c/N, averaged over 16 touch phases), pair and wall, for the plot of
+  // the bed's β against the table (and BedValidation.BinaryPairBetaMatchesTheImpactSolver).
+  std::ostringstream bt;
+  {
+    double steps_per_tc = s.stages.back().steps_per_tc;
+    for (const auto& stg : s.stages)
+      if (stg.sample) steps_per_tc = stg.steps_per_tc;
+    bt << meta << "# impact solver: velocity Verlet, dt = t_c/" << steps_per_tc
+       << ", beta averaged over 16 touch phases (phase = (k + 0.5)/16)\n"
+       << "angle_deg,beta_pair,beta_pair_spread,beta_wall,beta_wall_spread\n";
+    for (double angle = 1.0; angle < 90.0; angle += 2.0) {
+      bt << angle;
+      for (auto kind : {contact::ContactKind::pair, contact::ContactKind::wall}) {
+        collision::ImpactSetup setup;
+        setup.law = s.law;
+        setup.contact = kind;
+        setup.angle_deg = angle;
+        collision::IntegratorSettings is;
+        is.integrator = collision::Integrator::verlet;
+        is.steps_per_tc = steps_per_tc;
+        double sum = 0, lo = 1e9, hi = -1e9;
+        for (int k = 0; k < 16; ++k) {
+          is.phase = (k + 0.5) / 16.0;
+          const double b = collision::solve_impact(setup, is).beta;
+          sum += b;
+          lo = std::min(lo, b);
+          hi = std::max(hi, b);
+        }
+        bt << ',' << sum / 16.0 << ',' << hi - lo;
+      }
+      bt << '\n';
+    }
+  }
+
+  // Write all under temporary names, then rename together.
+  write_file_atomic((fs::path(dir) / "beta_table.csv").string(), bt.str());
   write_file_atomic((fs::path(dir) / "profiles.csv").string(), p.str());
   write_file_atomic((fs::path(dir) / "contacts.csv").string(), contacts_text);
   write_file_atomic((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");

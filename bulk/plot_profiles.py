@@ -93,7 +93,36 @@ def main(out):
     ax.legend(fontsize=8)
     ax.set_title(title, fontsize=9)
     save(fig, os.path.join(out, "volume_fraction.png"))
+
+    # beta of the bed's binary pair contacts against the impact solver's table.
+    try:
+        _, table = read_profiles(os.path.join(out, "beta_table.csv"))
+        _, contacts = read_profiles_raw(os.path.join(out, "contacts.csv"))
+    except (OSError, ValueError):
+        table, contacts = [], []
+    pairs = [c for c in contacts if c["kind"] == "pair" and c["binary"] == "1"]
+    if table and pairs:
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        ax.plot([float(c["impact_angle_deg"]) for c in pairs], [float(c["beta"]) for c in pairs], ".", ms=1.5,
+                alpha=0.4, label="bed: binary pair contacts")
+        ax.plot([t["angle_deg"] for t in table], [t["beta_pair"] for t in table], "r-", lw=2,
+                label="impact solver (same integrator and dt)")
+        ax.set_xlabel("impact angle γ (deg)")
+        ax.set_ylabel("β")
+        ax.legend(fontsize=8)
+        ax.set_title("bed β vs table β", fontsize=9)
+        save(fig, os.path.join(out, "beta.png"))
     return 0
+
+
+def read_profiles_raw(path):
+    meta, lines = {}, []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#"):
+                continue
+            lines.append(line)
+    return meta, list(csv.DictReader(lines))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 // Physics and bookkeeping tests of the vibrated bed (bulk/), small scenes at small k_n.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -140,6 +141,45 @@ TEST(BedRun, CorruptCheckpointIsRefused) {
   std::string version = good;
   version[8] = 99;
   EXPECT_THROW(Bed::deserialize(version), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
+
+namespace stickslip::bulk {
+namespace {
+
+// The bed's β against the impact solver's at the contact's own impact angle, same integrator
+// (velocity Verlet) and dt = t_c/100: binary pair contacts of a vibrated bed.
+TEST(BedValidation, BinaryPairBetaMatchesTheImpactSolver) {
+  Scene s = small_scene(0.5, 0.95, 0.5, 0.0);
+  s.law.k_n = 1.0e5;
+  s.number_density = 3.0;
+  s.base_length = 6.0;
+  s.stages = {Stage{"equilibrate", 5.0, 10.0, false}, Stage{"sample", 3.0, 100.0, true}};
+  Bed bed(s);
+  bed.run({}, {});
+  std::vector<double> errors;
+  for (const auto& r : bed.contact_records()) {
+    if (!r.binary || r.j < 0 || r.impact_angle_deg < 1.0 || r.impact_angle_deg > 89.0) continue;
+    collision::ImpactSetup setup;
+    setup.law = s.law;
+    setup.contact = contact::ContactKind::pair;
+    setup.angle_deg = r.impact_angle_deg;
+    collision::IntegratorSettings is;
+    is.integrator = collision::Integrator::verlet;
+    is.steps_per_tc = 100.0;
+    is.phase = 0.5;
+    const auto table = collision::solve_impact(setup, is);
+    errors.push_back(std::abs(r.beta - table.beta));
+  }
+  ASSERT_GT(errors.size(), 100u);
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2], p90 = errors[errors.size() * 9 / 10];
+  RecordProperty("median_abs_beta_error", std::to_string(median));
+  RecordProperty("p90_abs_beta_error", std::to_string(p90));
+  EXPECT_LT(median, 0.02);
+  EXPECT_LT(p90, 0.1);
 }
 
 }  // namespace
