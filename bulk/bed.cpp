@@ -188,6 +188,76 @@ double Bed::median_pair_beta() const {
 // ---------------------------------------------------------------------------------------------
 // The time step
 
+namespace {
+// v += k f (twice if Final: the previous step's second half-kick, then this step's first),
+// f = 0, x += dt v — over flat arrays of 3N doubles, restrict so that it vectorises.
+// Built for AVX2 and the baseline, chosen at load time (the same IEEE operations: bitwise the same
+// results on either path).
+#define STICKSLIP_CLONES __attribute__((target_clones("avx2", "default")))
+template <bool Final>
+void kick_and_drift_impl(int n3, double kick, double dt, double* __restrict v, double* __restrict x,
+                    double* __restrict f) {
+  for (int k = 0; k < n3; ++k) {
+    double vk = v[k];
+    if constexpr (Final) vk += kick * f[k];
+    vk += kick * f[k];
+    v[k] = vk;
+    f[k] = 0.0;
+    x[k] += dt * vk;
+  }
+}
+STICKSLIP_CLONES void kick_and_drift_first(int n3, double kick, double dt, double* __restrict v,
+                                           double* __restrict x, double* __restrict f) {
+  kick_and_drift_impl<false>(n3, kick, dt, v, x, f);
+}
+STICKSLIP_CLONES void kick_and_drift_final(int n3, double kick, double dt, double* __restrict v,
+                                           double* __restrict x, double* __restrict f) {
+  kick_and_drift_impl<true>(n3, kick, dt, v, x, f);
+}
+template <bool Final>
+void kick_and_drift(int n3, double kick, double dt, double* v, double* x, double* f) {
+  if constexpr (Final)
+    kick_and_drift_final(n3, kick, dt, v, x, f);
+  else
+    kick_and_drift_first(n3, kick, dt, v, x, f);
+}
+template <bool Final>
+void kick_only_impl(int n3, double kick, double* __restrict w, double* __restrict t) {
+  for (int k = 0; k < n3; ++k) {
+    double wk = w[k];
+    if constexpr (Final) wk += kick * t[k];
+    wk += kick * t[k];
+    w[k] = wk;
+    t[k] = 0.0;
+  }
+}
+STICKSLIP_CLONES void kick_only_first(int n3, double kick, double* __restrict w, double* __restrict t) {
+  kick_only_impl<false>(n3, kick, w, t);
+}
+STICKSLIP_CLONES void kick_only_final(int n3, double kick, double* __restrict w, double* __restrict t) {
+  kick_only_impl<true>(n3, kick, w, t);
+}
+template <bool Final>
+void kick_only(int n3, double kick, double* w, double* t) {
+  if constexpr (Final)
+    kick_only_final(n3, kick, w, t);
+  else
+    kick_only_first(n3, kick, w, t);
+}
+STICKSLIP_CLONES void kick_final(int n3, double kick, double* __restrict v, const double* __restrict f) {
+  for (int k = 0; k < n3; ++k) v[k] += kick * f[k];
+}
+// Has any particle moved more than √limit2 since the last neighbour build?
+STICKSLIP_CLONES bool moved_beyond(int n, const double* __restrict x, const double* __restrict xb, double limit2) {
+  long beyond = 0;
+  for (int i = 0; i < n; ++i) {
+    const double dx = x[3 * i] - xb[3 * i], dy = x[3 * i + 1] - xb[3 * i + 1], dz = x[3 * i + 2] - xb[3 * i + 2];
+    beyond |= static_cast<long>(dx * dx + dy * dy + dz * dz > limit2);
+  }
+  return beyond != 0;
+}
+}  // namespace
+
 template <class Law, bool Sampling>
 void Bed::advance(long steps) {
   constexpr bool kRotation = Law::friction;
@@ -260,48 +330,54 @@ void Bed::advance(long steps) {
     touch = kApart;
   };
 
+  // Kick-drift-kick, with the second half-kick of step n fused into the loop of the first
+  // half-kick of step n+1 (the same two additions in the same order: bitwise the same as two
+  // loops, so chunking never changes the trajectory), the force reset fused in as well.
+  // The particle loops run over the Vec3 arrays as flat arrays of 3N doubles (Vec3 is three
+  // packed doubles) through restrict pointers, so that they vectorise.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  const int n3 = 3 * n_;
+  const double kick_v = half_dt * inv_m, kick_w = half_dt * inv_I, weight_z = weight.z;
+  auto kick_drift = [&](auto final_kick_first) -> double {
+    constexpr bool kFinal = decltype(final_kick_first)::value;
+    kick_and_drift<kFinal>(n3, kick_v, dt, &v_[0].x, &x_[0].x, &f_[0].x);
+    double* f = &f_[0].x;
+    for (int i = 0; i < n_; ++i) f[3 * i + 2] = weight_z;
+    if constexpr (kRotation) kick_only<kFinal>(n3, kick_w, &w_[0].x, &torque_[0].x);
+    return moved_beyond(n_, &x_[0].x, &x_build_[0].x, half_skin2) ? 2.0 * half_skin2 : 0.0;
+  };
+
   for (long step = 0; step < steps; ++step) {
-    // Half-kick and drift (fix nve/sphere initial_integrate), with the displacement check fused in.
-    double max_disp2 = 0.0;
-    for (int i = 0; i < n_; ++i) {
-      v_[i] += (half_dt * inv_m) * f_[i];
-      if constexpr (kRotation) w_[i] += (half_dt * inv_I) * torque_[i];
-      x_[i] += dt * v_[i];
-      max_disp2 = std::max(max_disp2, norm2(x_[i] - x_build_[i]));
-    }
+    const double max_disp2 = step == 0 ? kick_drift(std::false_type{}) : kick_drift(std::true_type{});
     ++clock_.step_in_stage;
     clock_.time = clock_.stage_start_time + static_cast<double>(clock_.step_in_stage) * dt;
     if (max_disp2 > half_skin2) rebuild_neighbors();
 
     // Forces at the new positions and half-step velocities.
-    for (int i = 0; i < n_; ++i) f_[i] = weight;
-    if constexpr (kRotation)
-      for (int i = 0; i < n_; ++i) torque_[i] = Vec3{};
-
+    // Pair loop over the list entries directly (owner i, partner j): in a dilute bed most
+    // particles have no partner, so there is no per-particle loop here.
     const int* partner = pairs_.partner.data();
-    for (int i = 0; i < n_; ++i) {
-      const Vec3 xi = x_[i];
-      const int end = pairs_.offsets[i + 1];
-      for (int e = pairs_.offsets[i]; e < end; ++e) {
-        const int j = partner[e];
-        const Vec3 sep = xi - x_[j] + pairs_.shift[e];  // r_i − r_j
-        const double r2 = norm2(sep);
-        if (r2 >= d2) {
-          if (pairs_.touch[e] != kApart) separate(pairs_.touch[e], pairs_.record[e], pairs_.history[e], i, j);
-          continue;
-        }
-        const double r = std::sqrt(r2);
-        const contact::ContactState s{(-1.0 / r) * sep, d - r, v_[i] - v_[j], w_[i], w_[j]};
-        if (!track(pairs_.touch[e], pairs_.record[e], pairs_.history[e], pair_c_, s, i, j, Vec3{})) continue;
-        const contact::ContactForce cf = Law::evaluate(pair_c_, s, pairs_.history[e], dt);
-        f_[i] += cf.force_on_i;
-        f_[j] -= cf.force_on_i;
-        if constexpr (kRotation) {
-          torque_[i] += cf.torque_on_i;
-          torque_[j] += cf.torque_on_j;
-        }
-        log_step(pairs_.record[e], pair_c_, s, cf);
+    const int* owner = pairs_.owner.data();
+    const int n_entries = static_cast<int>(pairs_.size());
+    for (int e = 0; e < n_entries; ++e) {
+      const int i = owner[e], j = partner[e];
+      const Vec3 sep = x_[i] - x_[j] + pairs_.shift[e];  // r_i − r_j
+      const double r2 = norm2(sep);
+      if (r2 >= d2) {
+        if (pairs_.touch[e] != kApart) separate(pairs_.touch[e], pairs_.record[e], pairs_.history[e], i, j);
+        continue;
       }
+      const double r = std::sqrt(r2);
+      const contact::ContactState s{(-1.0 / r) * sep, d - r, v_[i] - v_[j], w_[i], w_[j]};
+      if (!track(pairs_.touch[e], pairs_.record[e], pairs_.history[e], pair_c_, s, i, j, Vec3{})) continue;
+      const contact::ContactForce cf = Law::evaluate(pair_c_, s, pairs_.history[e], dt);
+      f_[i] += cf.force_on_i;
+      f_[j] -= cf.force_on_i;
+      if constexpr (kRotation) {
+        torque_[i] += cf.torque_on_i;
+        torque_[j] += cf.torque_on_j;
+      }
+      log_step(pairs_.record[e], pair_c_, s, cf);
     }
 
     // Bottom wall: moving plane z_w(t), normal from the particle to the wall = −ẑ.
@@ -337,20 +413,28 @@ void Bed::advance(long steps) {
       }
     }
 
-    // Second half-kick (fix nve/sphere final_integrate).
-    for (int i = 0; i < n_; ++i) {
-      v_[i] += (half_dt * inv_m) * f_[i];
-      if constexpr (kRotation) w_[i] += (half_dt * inv_I) * torque_[i];
-    }
     if constexpr (Sampling) {
+      // Contacts that ended this step: the post-collision state is the full-step velocity, i.e.
+      // after the second half-kick (computed with the same expression as the kick itself).
       for (const Ending& en : ending) {
+        auto full_v = [&](int p) { return v_[p] + (half_dt * inv_m) * f_[p]; };
+        auto full_w = [&](int p) {
+          if constexpr (kRotation) return w_[p] + (half_dt * inv_I) * torque_[p];
+          return w_[p];
+        };
         const Vec3 vw = en.j == kBottomWall ? v_wall : Vec3{};
-        collision::BodyState post{v_[en.i] - vw, en.j >= 0 ? v_[en.j] : Vec3{}, w_[en.i], en.j >= 0 ? w_[en.j] : Vec3{}};
+        collision::BodyState post{full_v(en.i) - vw, en.j >= 0 ? full_v(en.j) : Vec3{}, full_w(en.i),
+                                  en.j >= 0 ? full_w(en.j) : Vec3{}};
         close_contact(en.id, post);
       }
       ending.clear();
     }
     ++clock_.total_steps;
+  }
+  // Second half-kick of the chunk's last step (fix nve/sphere final_integrate).
+  if (steps > 0) {
+    kick_final(n3, kick_v, &v_[0].x, &f_[0].x);
+    if constexpr (kRotation) kick_final(n3, kick_w, &w_[0].x, &torque_[0].x);
   }
   particle_steps_ += static_cast<double>(steps) * n_;
 }

@@ -173,6 +173,7 @@ std::string Bed::serialize() const {
   w.put_vector(torque_);
   w.put_vector(x_build_);
   w.put_vector(pairs_.offsets);
+  w.put_vector(pairs_.owner);
   w.put_vector(pairs_.partner);
   w.put_vector(pairs_.shift);
   w.put_vector(pairs_.history);
@@ -251,6 +252,7 @@ Bed Bed::deserialize(const std::string& bytes) {
   r.get_vector(b.torque_);
   r.get_vector(b.x_build_);
   r.get_vector(b.pairs_.offsets);
+  r.get_vector(b.pairs_.owner);
   r.get_vector(b.pairs_.partner);
   r.get_vector(b.pairs_.shift);
   r.get_vector(b.pairs_.history);
@@ -294,6 +296,9 @@ Bed Bed::deserialize(const std::string& bytes) {
   if (r.pos != r.end) throw std::runtime_error("checkpoint has trailing data (corrupt)");
   const std::size_t n = static_cast<std::size_t>(b.n_);
   if (b.x_.size() != n || b.v_.size() != n || b.w_.size() != n || b.pairs_.offsets.size() != n + 1 ||
+      b.pairs_.owner.size() != b.pairs_.partner.size() || b.pairs_.shift.size() != b.pairs_.partner.size() ||
+      b.pairs_.history.size() != b.pairs_.partner.size() || b.pairs_.touch.size() != b.pairs_.partner.size() ||
+      b.pairs_.record.size() != b.pairs_.partner.size() ||
       b.sampler_.acc.size() != static_cast<std::size_t>(b.sampler_.blocks) * b.sampler_.bins * kBinFields)
     throw std::runtime_error("checkpoint is inconsistent with its scene");
   return b;

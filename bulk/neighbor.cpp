@@ -46,6 +46,7 @@ void NeighborSearch::build(const std::vector<Vec3>& position, const PairList& ol
 
   const double rc2 = cutoff * cutoff;
   out.offsets.assign(n + 1, 0);
+  out.owner.clear();
   out.partner.clear();
   out.shift.clear();
   std::vector<std::pair<int, Vec3>> found;
@@ -74,6 +75,7 @@ void NeighborSearch::build(const std::vector<Vec3>& position, const PairList& ol
     }
     std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [j, s] : found) {
+      out.owner.push_back(i);
       out.partner.push_back(j);
       out.shift.push_back(s);
     }

@@ -23,6 +23,7 @@ enum TouchState : std::uint8_t {
 
 struct PairList {
   std::vector<int> offsets;       // entries of i: [offsets[i], offsets[i+1])
+  std::vector<int> owner;         // i of each entry
   std::vector<int> partner;       // j > i, ascending within each i
   std::vector<Vec3> shift;        // periodic image: r_i − r_j + shift is the separation of the pair
   std::vector<Vec3> history;      // tangential spring ξ of the contact (zero while apart)

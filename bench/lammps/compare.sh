@@ -25,13 +25,13 @@ pin=(); command -v taskset >/dev/null && pin=(taskset -c 0)
 export OMP_NUM_THREADS=1
 work=$(mktemp -d /tmp/stickslip-lammps.XXXXXX)
 echo "# work directory: $work"
-echo "# date: $(date -u +%Y-%m-%dT%H:%MZ)  machine: $(uname -n), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores"
+echo "# date: $(date -u +%Y-%m-%dT%H:%MZ)  machine: $(uname -n), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc --all) cores"
 echo "# lammps: $(lmp -h | grep -m1 'Large-scale' || true) $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || true)"
 echo "# stickslip: $($stickslip --version)"
 
 # One scene -> both inputs. The tuning runs are 1/10 of the time.
 "$stickslip" bed --scene "$scene" --time "$time_total" --export-lammps "$work/in.bed" 2>/dev/null
-"$stickslip" bed --scene "$scene" --time "$(echo "$time_total / 10" | bc -l)" --export-lammps "$work/in.tune" 2>/dev/null
+"$stickslip" bed --scene "$scene" --time "$(python3 -c "import sys; print(float(sys.argv[1]) / 10)" "$time_total")" --export-lammps "$work/in.tune" 2>/dev/null
 cp "$work/in.bed.data" "$work/in.tune.data"
 
 lammps_rate() {  # log file -> particle-steps per second from "Loop time of X on 1 procs for S steps with N atoms"
@@ -55,4 +55,4 @@ steps=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps']
 echo "simulated time: $time_total  steps: $steps  (dt = t_c/10)"
 echo "lammps    particle-steps/s: $lmp_rate  (neighbor $best_skin bin, neigh_modify delay 0 every 1 check yes)"
 echo "stickslip particle-steps/s: $ss_rate  (skin $(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['scene']['skin'])" "$work/stickslip/summary.json"))"
-echo "ratio stickslip/lammps: $(echo "$ss_rate / $lmp_rate" | bc -l | xargs printf '%.2f')"
+echo "ratio stickslip/lammps: $(python3 -c "import sys; print('%.2f' % (float(sys.argv[1]) / float(sys.argv[2])))" "$ss_rate" "$lmp_rate")"
