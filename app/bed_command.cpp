@@ -31,12 +31,12 @@ std::string format_seconds(double s) {
 // Progress bar with ETA on stderr: redrawn in place on a terminal, a line every 10 s otherwise.
 struct ProgressBar {
   bool tty = ::isatty(2) != 0;
-  double start_time = 0.0;  // simulated time at the start of this process (restarts)
   double last_line = -1e9;
   void operator()(const bulk::Progress& p) {
-    const double frac = p.total_time > 0 ? p.time / p.total_time : 1.0;
-    const double rate = p.wall_seconds > 0 ? (p.time - start_time) / p.wall_seconds : 0.0;
-    const double eta = rate > 0 ? (p.total_time - p.time) / rate : -1;
+    // Progress and ETA by time steps (stages differ in dt, so simulated time is a poor measure).
+    const double frac = p.planned_steps > 0 ? double(p.steps) / double(p.planned_steps) : 1.0;
+    const double rate = p.wall_seconds > 0 ? double(p.steps_this_process) / p.wall_seconds : 0.0;
+    const double eta = rate > 0 ? double(p.planned_steps - p.steps) / rate : -1;
     char bar[41];
     const int filled = static_cast<int>(40 * std::min(1.0, frac));
     for (int i = 0; i < 40; ++i) bar[i] = i < filled ? '#' : '.';
@@ -84,7 +84,6 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
   }
 
   ProgressBar bar;
-  bar.start_time = bed.clock().time;
   const auto t0 = std::chrono::steady_clock::now();
   const double steps0 = bed.particle_steps();
   const bool completed = bed.run([&](const Bed& b) { write_checkpoint(out, b); },

@@ -97,6 +97,12 @@ long Bed::stage_steps(int stage) const {
   return std::llround(st.duration / scene_.dt(st));
 }
 
+long Bed::planned_steps() const {
+  long n = 0;
+  for (int s = 0; s < static_cast<int>(scene_.stages.size()); ++s) n += stage_steps(s);
+  return n;
+}
+
 long Bed::sample_every(int stage) const {
   return std::max(1L, std::lround(scene_.sample_interval / scene_.dt(scene_.stages[stage])));
 }
@@ -449,6 +455,7 @@ bool Bed::run_with(const std::function<void(const Bed&)>& on_checkpoint,
   const auto t0 = clock::now();
   auto last_report = t0;
   const double total_time = scene_.total_time();
+  const long planned = planned_steps(), steps_at_start = clock_.total_steps;
   const int stages = static_cast<int>(scene_.stages.size());
   while (clock_.stage < stages) {
     const Stage& stage = scene_.stages[clock_.stage];
@@ -490,8 +497,8 @@ bool Bed::run_with(const std::function<void(const Bed&)>& on_checkpoint,
     const auto now = clock::now();
     if (on_progress && now - last_report > std::chrono::seconds(1)) {
       last_report = now;
-      on_progress({clock_.time, total_time, clock_.stage, clock_.total_steps,
-                   std::chrono::duration<double>(now - t0).count()});
+      on_progress({clock_.time, total_time, clock_.stage, clock_.total_steps, planned,
+                   clock_.total_steps - steps_at_start, std::chrono::duration<double>(now - t0).count()});
     }
     if (stop_at_time > 0 && clock_.time >= stop_at_time - 1e-12 * std::max(1.0, stop_at_time)) return false;
   }

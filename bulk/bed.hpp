@@ -30,8 +30,10 @@ struct RunClock {
 struct Progress {
   double time = 0.0, total_time = 0.0;
   int stage = 0;
-  long steps = 0;
-  double wall_seconds = 0.0;
+  long steps = 0;           // done, in the whole run
+  long planned_steps = 0;   // of the whole stage plan
+  long steps_this_process = 0;
+  double wall_seconds = 0.0;  // in this process
 };
 
 class Bed {
@@ -80,6 +82,9 @@ class Bed {
   void rebuild_neighbors();
   void init_coefficients();
   long stage_steps(int stage) const;
+ public:
+  long planned_steps() const;  // of the whole stage plan
+ private:
   long planned_samples() const;
   long sample_every(int stage) const;
   int open_contact(int i, int j, const Vec3& normal, const collision::BodyState& pre, const Vec3& slip);

@@ -9,6 +9,14 @@
 # over several skins with `neigh_modify delay 0 every 1 check yes`, bin style), runs both for the
 # same simulated time TIME on one core, and prints particle-steps per second of each and the ratio.
 set -euo pipefail
+install_lammps() {
+  if ! command -v lmp >/dev/null; then
+    echo "compare.sh: installing lammps" >&2
+    sudo_cmd=(); [[ $(id -u) -eq 0 ]] || sudo_cmd=(sudo)
+    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq lammps >/dev/null
+  fi
+}
+if [[ ${1:-} == --install-only ]]; then install_lammps; exit 0; fi
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${1:-$root/build/release}
@@ -16,11 +24,7 @@ scene=${2:-$here/scene.json}
 time_total=${3:-2.0}
 stickslip=$build/app/stickslip
 [[ -x $stickslip ]] || { echo "compare.sh: build stickslip first (cmake --preset release && cmake --build --preset release)" >&2; exit 1; }
-if ! command -v lmp >/dev/null; then
-  echo "compare.sh: installing lammps" >&2
-  sudo_cmd=(); [[ $(id -u) -eq 0 ]] || sudo_cmd=(sudo)
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq lammps >/dev/null
-fi
+install_lammps
 pin=(); command -v taskset >/dev/null && pin=(taskset -c 0)
 export OMP_NUM_THREADS=1
 work=$(mktemp -d /tmp/stickslip-lammps.XXXXXX)

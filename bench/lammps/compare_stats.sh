@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# Statistics side by side: `stickslip bed` and LAMMPS on the same scene from the same initial state.
+#
+#   bench/lammps/compare_stats.sh [BUILD_DIR] [EQUILIBRATE] [SAMPLE]
+#
+# Scene: bench/lammps/scene.json with two stages at dt = t_c/10: EQUILIBRATE (default 20) not
+# sampled, then SAMPLE (default 20) sampled. Compares the whole-bed ratio
+# K_N = <sum 1/2 m v^2> / <sum 1/2 I w^2> over the sampled stage (block-averaged standard errors,
+# 10 blocks) and the T_z profile (LAMMPS: fix ave/chunk over absolute z in 1 d bins; stickslip: z
+# from the vibrating base, which moves over [0, 2A] = [0, 1] d, so profiles are compared for z > 5).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+build=${1:-$root/build/release}
+t_eq=${2:-20}
+t_s=${3:-20}
+stickslip=$build/app/stickslip
+command -v lmp >/dev/null || bash "$here/compare.sh" --install-only
+export OMP_NUM_THREADS=1
+pin=(); command -v taskset >/dev/null && pin=(taskset -c 0)
+work=$(mktemp -d /tmp/stickslip-lammps-stats.XXXXXX)
+echo "# work directory: $work"
+stages="[{\"name\":\"equilibrate\",\"duration\":$t_eq,\"steps_per_tc\":10,\"sample\":false},{\"name\":\"sample\",\"duration\":$t_s,\"steps_per_tc\":10,\"sample\":true}]"
+common=(--scene "$here/scene.json" --set "stages=$stages" --set bin_width=1 --set blocks=10 --set sample_interval=0.01)
+"$stickslip" bed "${common[@]}" --export-lammps "$work/in.bed" 2>/dev/null
+# Profile of T_z over the sampled stage (the last run of the deck), every 0.01 time units.
+dt=$(awk '/^timestep/ {t=$2} END {print t}' "$work/in.bed")
+every=$(python3 -c "import sys; print(max(1, round(0.01 / float(sys.argv[1]))))" "$dt")
+steps=$(awk '/^run/ {s=$2} END {print s}' "$work/in.bed")
+python3 - "$work/in.bed" "$every" "$steps" <<'PY'
+import sys
+path, every, steps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+lines = open(path).read().splitlines()
+last_run = max(i for i, l in enumerate(lines) if l.startswith("run "))
+nfreq = (steps // every) * every
+extra = ["compute zc all chunk/atom bin/1d z 0.0 1.0 units box",
+         "variable vz2 atom vz*vz",
+         f"fix tz all ave/chunk {every} {steps // every} {nfreq} zc density/number vz v_vz2 file tz.profile",
+         f"thermo {every}"]
+lines[last_run:last_run] = extra
+open(path, "w").write("\n".join(lines) + "\n")
+PY
+(cd "$work" && "${pin[@]}" lmp -in in.bed -log lammps.log -screen none)
+"${pin[@]}" "$stickslip" bed "${common[@]}" --out "$work/stickslip" --quiet 2>/dev/null
+python3 - "$work" <<'PY'
+import json, math, sys
+work = sys.argv[1]
+s = json.load(open(f"{work}/stickslip/summary.json"))
+u0 = s["U_0"]
+# LAMMPS thermo of the last run: step time ke rke
+rows, cur = [], None
+for line in open(f"{work}/lammps.log"):
+    p = line.split()
+    if p[:4] == ["Step", "Time", "KinEng", "c_rke"]:
+        cur = []
+        rows.append(cur)
+        continue
+    if cur is not None:
+        try:
+            cur.append([float(x) for x in p[:4]])
+        except ValueError:
+            cur = None
+data = rows[-1][1:]
+def blocks(xs, n=10):
+    m = len(xs) // n
+    return [xs[i * m:(i + 1) * m] for i in range(n)]
+ke = [r[2] for r in data]; rke = [r[3] for r in data]
+K = sum(ke) / sum(rke)
+kb = [sum(a) / sum(b) for a, b in zip(blocks(ke), blocks(rke))]
+mean = sum(kb) / len(kb)
+err = math.sqrt(sum((x - mean) ** 2 for x in kb) / (len(kb) - 1) / len(kb))
+print(f"K_N (whole bed, <KE_T>/<KE_R>):  stickslip {s['K_number_weighted']:.4f} +- {s['K_number_weighted_stderr']:.4f}"
+      f"   lammps {K:.4f} +- {err:.4f}   ({len(data)} lammps samples, {s['samples']} stickslip samples)")
+n = s["N"]
+print(f"KE_T per particle / U_0^2:       lammps {sum(ke) / len(ke) / n / u0**2:.4f}")
+# T_z profile: lammps last block of tz.profile: chunk coord ncount density vz vz2
+prof, block = {}, []
+for line in open(f"{work}/tz.profile"):
+    if line.startswith("#"):
+        continue
+    p = line.split()
+    if len(p) == 3:
+        block = []
+        continue
+    block.append([float(x) for x in p])
+lmp = {round(r[1] - 0.5): 0.5 * (r[5] - r[4] ** 2) / u0**2 for r in block if r[2] > 0}
+ours = {}
+for line in open(f"{work}/stickslip/profiles.csv"):
+    if line.startswith("#") or line.startswith("z,"):
+        continue
+    p = line.split(",")
+    ours[round(float(p[0]) - 0.5)] = (float(p[1]), float(p[5]))
+print("z_bin  T_z(stickslip)  T_z(lammps)   [T_z = 1/2 <(v_z - <v_z>)^2>/U_0^2]")
+for z in range(0, 80, 5):
+    if z in ours and z in lmp and ours[z][0] > 100:
+        print(f"{z:5d}  {ours[z][1]:14.4f}  {lmp[z]:11.4f}")
+PY
