@@ -19,3 +19,6 @@ add_test(NAME bed_cli_refuses_bad_set
 add_test(NAME bed_cli_refuses_unknown_key
          COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.muu=1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'law.muu' \"$1.err\" && test ! -e \"$1\""
                  $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/bed_bad_key_out)
+add_test(NAME bed_cli_restart_is_bitwise_identical
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bulk/restart_cli.sh $<TARGET_FILE:stickslip>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bulk/small_scene.json ${CMAKE_CURRENT_BINARY_DIR}/bed_restart_cli)
