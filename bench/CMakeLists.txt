@@ -4,3 +4,7 @@ set(STICKSLIP_BENCH_SIMD_FLAGS "-fno-math-errno" CACHE STRING
 add_executable(bench_contact_kernel bench_contact_kernel.cpp soa_simd_kernel.cpp)
 set_source_files_properties(soa_simd_kernel.cpp PROPERTIES COMPILE_OPTIONS "${STICKSLIP_BENCH_SIMD_FLAGS}")
 target_link_libraries(bench_contact_kernel PRIVATE stickslip_contact benchmark::benchmark)
+
+# Cost of one impact per integrator (reference, cvode Adams/BDF, verlet at t_c/10 and t_c/100).
+add_executable(bench_impact bench_impact.cpp)
+target_link_libraries(bench_impact PRIVATE stickslip_collision benchmark::benchmark)

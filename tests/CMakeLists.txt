@@ -14,3 +14,18 @@ stickslip_test(test_cvode collision/test_cvode.cpp)
 add_executable(test_cvode_long collision/test_cvode_long.cpp)
 target_link_libraries(test_cvode_long PRIVATE stickslip_collision GTest::gtest_main OpenMP::OpenMP_CXX)
 gtest_discover_tests(test_cvode_long DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 3600)
+
+# bulk/ (issue 4): the vibrated bed.
+stickslip_test(test_bulk bulk/test_bed.cpp)
+target_link_libraries(test_bulk PRIVATE stickslip_bulk)
+target_compile_definitions(test_bulk PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A bad --set value: clear error, non-zero exit, and no output directory left behind.
+add_test(NAME bed_cli_refuses_bad_set
+         COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.mu=-1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'mu' \"$1.err\" && test ! -e \"$1\""
+                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/bed_bad_set_out)
+add_test(NAME bed_cli_refuses_unknown_key
+         COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.muu=1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'law.muu' \"$1.err\" && test ! -e \"$1\""
+                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/bed_bad_key_out)
+add_test(NAME bed_cli_restart_is_bitwise_identical
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bulk/restart_cli.sh $<TARGET_FILE:stickslip>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bulk/small_scene.json ${CMAKE_CURRENT_BINARY_DIR}/bed_restart_cli)
