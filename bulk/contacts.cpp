@@ -46,6 +46,9 @@ void finish_contact(ActiveContact& a, const Scene& scene) {
   r.slip_reversed = a.slip_reversed;
   r.slip_reversal_time = a.slip_reversal_time;
   r.contact_duration = rec.t_end - rec.t_start;
+  // Time of maximum compression, closed form atan2(ω_d, ζω_0)/ω_d (classify_regime needs it).
+  const auto ts = contact::timescales(scene.law, r.setup.contact);
+  r.max_compression_time = std::atan2(ts.omega_d, ts.damping_ratio * ts.omega_0) / ts.omega_d;
   collision::measure_outcome(r);
   rec.regime = r.phases.empty() ? collision::Regime::sticking : collision::classify_regime(r);
   double sliding = 0;

@@ -22,7 +22,7 @@ root=$(cd "$here/../.." && pwd)
 build=${1:-$root/build/release}
 scene=${2:-$here/scene.json}
 time_total=${3:-2.0}
-stickslip=$build/app/stickslip
+stickslip=$build/stickslip
 [[ -x $stickslip ]] || { echo "compare.sh: build stickslip first (cmake --preset release && cmake --build --preset release)" >&2; exit 1; }
 install_lammps
 pin=(); command -v taskset >/dev/null && pin=(taskset -c 0)

@@ -14,7 +14,7 @@ root=$(cd "$here/../.." && pwd)
 build=${1:-$root/build/release}
 t_eq=${2:-20}
 t_s=${3:-20}
-stickslip=$build/app/stickslip
+stickslip=$build/stickslip
 command -v lmp >/dev/null || bash "$here/compare.sh" --install-only
 export OMP_NUM_THREADS=1
 pin=(); command -v taskset >/dev/null && pin=(taskset -c 0)

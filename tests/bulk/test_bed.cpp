@@ -160,6 +160,7 @@ TEST(BedValidation, BinaryPairBetaMatchesTheImpactSolver) {
   Bed bed(s);
   bed.run({}, {});
   std::vector<double> errors;
+  long regimes = 0, regimes_agree = 0, gross = 0;
   for (const auto& r : bed.contact_records()) {
     if (!r.binary || r.j < 0 || r.impact_angle_deg < 1.0 || r.impact_angle_deg > 89.0) continue;
     collision::ImpactSetup setup;
@@ -172,6 +173,9 @@ TEST(BedValidation, BinaryPairBetaMatchesTheImpactSolver) {
     is.phase = 0.5;
     const auto table = collision::solve_impact(setup, is);
     errors.push_back(std::abs(r.beta - table.beta));
+    ++regimes;
+    if (r.regime == table.regime) ++regimes_agree;
+    if (table.regime == collision::Regime::gross_sliding) ++gross;
   }
   ASSERT_GT(errors.size(), 100u);
   std::sort(errors.begin(), errors.end());
@@ -180,6 +184,9 @@ TEST(BedValidation, BinaryPairBetaMatchesTheImpactSolver) {
   RecordProperty("p90_abs_beta_error", std::to_string(p90));
   EXPECT_LT(median, 0.02);
   EXPECT_LT(p90, 0.1);
+  // The regime comes from the contact's own stick/slide log; it must be the impact solver's.
+  EXPECT_GT(gross, 10);
+  EXPECT_GE(regimes_agree, regimes * 95 / 100) << regimes_agree << " of " << regimes;
 }
 
 }  // namespace
