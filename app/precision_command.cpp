@@ -12,6 +12,7 @@
 
 #include "app/commands.hpp"
 #include "app/output_file.hpp"
+#include "common/plot.hpp"
 #include "stickslip/version.hpp"
 
 namespace stickslip::app {
@@ -126,9 +127,10 @@ int run_precision(const Invocation& inv, const std::string& out_dir, bool plot) 
   });
   std::fprintf(stderr, "precision: wrote %s\n", csv.string().c_str());
   if (plot) {
-    const std::string cmd = "python3 scripts/plot_precision.py '" + csv.string() + "' '" +
-                            (std::filesystem::path(out_dir) / "precision.png").string() + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "precision: warning: plot failed (%s)\n", cmd.c_str());
+    const auto png = std::filesystem::path(out_dir) / "precision.png";
+    std::ostringstream args;
+    args << '\'' << csv.string() << "' '" << png.string() << '\'';
+    run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_precision.py", args.str(), "stickslip precision");
   }
   return 0;
 }

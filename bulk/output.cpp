@@ -1,5 +1,7 @@
 #include "bulk/output.hpp"
 
+#include "common/plot.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -251,17 +253,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
 }
 
 bool write_plots(const std::string& dir) {
-  const std::string script = std::string(STICKSLIP_BULK_DIR) + "/plot_profiles.py";
-  for (const char* python : {"python3", "/usr/bin/python3"}) {
-    const std::string probe = std::string(python) + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) != 0) continue;
-    const std::string cmd = std::string(python) + " '" + script + "' '" + dir + "'";
-    if (std::system(cmd.c_str()) == 0) return true;
-    std::cerr << "stickslip: warning: the plot script failed (" << cmd << "); no PNG plots\n";
-    return false;
-  }
-  std::cerr << "stickslip: warning: python3 with matplotlib not found; no PNG plots (install python3-matplotlib)\n";
-  return false;
+  return run_plot_script(std::string(STICKSLIP_BULK_DIR) + "/plot_profiles.py", "'" + dir + "'", "stickslip bed");
 }
 
 void write_checkpoint(const std::string& dir, const Bed& bed) {

@@ -42,21 +42,30 @@ lammps_rate() {  # log file -> particle-steps per second from "Loop time of X on
   awk '/^Loop time of/ {t=$4; s=$9; n=$12} END {if (t > 0) printf "%.6g\n", s*n/t}' "$1"
 }
 
-best_skin=0.2; best_rate=0
-for skin in 0.05 0.1 0.2 0.3 0.5; do
-  (cd "$work" && "${pin[@]}" lmp -in in.tune -var skin $skin -log "tune_$skin.log" -screen none)
-  rate=$(lammps_rate "$work/tune_$skin.log")
-  echo "# lammps tuning: neighbor $skin bin -> $rate particle-steps/s"
-  if awk -v a="$rate" -v b="$best_rate" 'BEGIN{exit !(a > b)}'; then best_rate=$rate; best_skin=$skin; fi
+# LAMMPS's best settings: the neighbour skin tuned over a range whose optimum is inside it, and the
+# deck as exported (top wall in the fix list, as the scene has one) or without the top wall (no
+# particle reaches H = 1000 d; stickslip leaves it out of the force loop while that holds).
+sed '/^fix top /d' "$work/in.tune" > "$work/in.tune_notop"
+sed '/^fix top /d' "$work/in.bed" > "$work/in.bed_notop"
+best_skin=0.2; best_rate=0; best_deck=in.bed
+for deck in tune tune_notop; do
+  for skin in 0.1 0.2 0.3 0.5 0.7 1.0 1.5; do
+    (cd "$work" && "${pin[@]}" lmp -in in.$deck -var skin $skin -log "${deck}_$skin.log" -screen none)
+    rate=$(lammps_rate "$work/${deck}_$skin.log")
+    echo "# lammps tuning: $deck neighbor $skin bin -> $rate particle-steps/s"
+    if awk -v a="$rate" -v b="$best_rate" 'BEGIN{exit !(a > b)}'; then
+      best_rate=$rate; best_skin=$skin; best_deck=in.${deck/tune/bed}
+    fi
+  done
 done
-echo "# lammps best skin: $best_skin"
+echo "# lammps best: $best_deck, neighbor $best_skin"
 
-(cd "$work" && "${pin[@]}" lmp -in in.bed -var skin "$best_skin" -var thermo 10000 -log lammps.log -screen none)
+(cd "$work" && "${pin[@]}" lmp -in "$best_deck" -var skin "$best_skin" -var thermo 10000 -log lammps.log -screen none)
 lmp_rate=$(lammps_rate "$work/lammps.log")
 "${pin[@]}" "$stickslip" bed --scene "$scene" --time "$time_total" --out "$work/stickslip" --no-plots --quiet 2>/dev/null
 ss_rate=$(python3 -c "import json,sys; print('%.6g' % json.load(open(sys.argv[1]))['particle_steps_per_second'])" "$work/stickslip/summary.json")
 steps=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$work/stickslip/summary.json")
 echo "simulated time: $time_total  steps: $steps  (dt = t_c/10)"
-echo "lammps    particle-steps/s: $lmp_rate  (neighbor $best_skin bin, neigh_modify delay 0 every 1 check yes)"
+echo "lammps    particle-steps/s: $lmp_rate  ($best_deck, neighbor $best_skin bin, neigh_modify delay 0 every 1 check yes)"
 echo "stickslip particle-steps/s: $ss_rate  (skin $(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['scene']['skin'])" "$work/stickslip/summary.json"))"
 echo "ratio stickslip/lammps: $(python3 -c "import sys; print('%.2f' % (float(sys.argv[1]) / float(sys.argv[2])))" "$ss_rate" "$lmp_rate")"
