@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "bulk/bed.hpp"
 #include "bulk/output.hpp"
+#include "bulk/sampler.hpp"
 
 namespace stickslip::bulk {
 namespace {
@@ -96,6 +98,37 @@ TEST(BedPhysics, FrictionlessVibratedBedKeepsZeroHorizontalMomentumAndNoRotation
     EXPECT_EQ(w.y, 0.0);
     EXPECT_EQ(w.z, 0.0);
   }
+}
+
+// Eq. (6), T_o = √2 U_0²/(π Nd²(1 − e_n²)), is the leading order in ε = Nd²(1 − e_n²) of the
+// energy balance between an elastic vibrating base and inelastic, smooth particles. Here ε = 0.19
+// (Nd² = 1, e_n = 0.9, μ = 0, walls elastic: γ_n,wall = 0), k_n = 1e5, 100 spheres on 10 d × 10 d,
+// 400 time units to settle (T_o ≈ 120 g d: flights of ~15 √(d/g)) and 300 sampled. Three seeds
+// gave U_0²/T_o_fit over eq. (6) = 0.97, 0.89, 0.82 (block standard error ≈ 7%); at ε = 0.76 the
+// ratio is 4.3 (higher orders in ε), so 30% is a real bound.
+TEST(BedPhysics, DiluteSmoothBedFollowsEq6) {
+  Scene s = default_scene();
+  s.number_density = 1.0;
+  s.base_length = 10.0;
+  s.law.k_n = 1.0e5;
+  s.law.mu = 0.0;
+  s.law.e_n = 0.9;
+  s.law.damping_input = contact::DampingInput::gamma_per_unit_mass;
+  const double zeta = contact::damping_ratio_for_restitution(0.9);
+  s.law.gamma_n = 2.0 * zeta * std::sqrt(s.law.k_n / (0.5 * s.law.mass));  // pair contacts: e_n = 0.9
+  s.gamma_n_wall = 0.0;                                                      // elastic base
+  s.stages = {Stage{"settle", 400.0, 10.0, false}, Stage{"sample", 300.0, 10.0, true}};
+  Bed bed(s);
+  bed.run({}, {});
+  const BedStatistics st = analyse(bed.sampler(), s, s.sample_interval, bed.median_pair_beta());
+  const double u0 = s.base_velocity(), eps = s.number_density * (1.0 - 0.9 * 0.9);
+  const double ratio = (u0 * u0 / st.T_o_fit) / (std::numbers::pi / std::sqrt(2.0) * eps);
+  RecordProperty("U0sq_over_To_over_eq6", std::to_string(ratio));
+  EXPECT_GT(st.T_o_fit_stderr, 0.0);
+  EXPECT_LT(st.T_o_fit_stderr, 0.15 * st.T_o_fit);
+  EXPECT_NEAR(ratio, 1.0, 0.3) << "T_o_fit " << st.T_o_fit << " +- " << st.T_o_fit_stderr << ", eq. (6) "
+                               << st.T_o_eq6;
+  EXPECT_NEAR(st.T_o_eq6, std::sqrt(2.0) * u0 * u0 / (std::numbers::pi * eps), 1e-9 * st.T_o_eq6);
 }
 
 TEST(BedRun, SameSeedSameStateDifferentSeedDifferentState) {
