@@ -48,12 +48,16 @@ def main(out):
             summary = json.load(f)
     except OSError:
         pass
-    rows = [r for r in rows if r["count"] >= 20]
+    # Bins with fewer than 200 particle-samples (a relative error of T above ~10%) are left out.
+    rows = [r for r in rows if r["count"] >= 200]
     if not rows:
         print("plot_profiles: no populated bins", file=sys.stderr)
         return 0
     z = [r["z"] for r in rows]
-    title = "stickslip bed: K = %s ± %s" % (summary.get("K"), summary.get("K_stderr"))
+    k, k_err = summary.get("K"), summary.get("K_stderr")
+    title = "stickslip bed: K = KE_T/KE_R = %.4g ± %.2g (sampled %.4g √(d/g))" % (
+        k if k is not None else math.nan, k_err if k_err is not None else math.nan,
+        summary.get("sampled_time") or math.nan)
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for key, style in (("T_x", "s-"), ("T_y", "o-"), ("T_z", "^-"), ("T_Rx", "v--"), ("T_Ry", "d--"), ("T_Rz", "<--")):

@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
 # Statistics side by side: `stickslip bed` and LAMMPS on the same scene from the same initial state.
 #
-#   bench/lammps/compare_stats.sh [BUILD_DIR] [EQUILIBRATE] [SAMPLE]
+#   bench/lammps/compare_stats.sh [BUILD_DIR] [EQUILIBRATE] [SAMPLE] [key=value ...]
 #
 # Scene: bench/lammps/scene.json with two stages at dt = t_c/10: EQUILIBRATE (default 20) not
 # sampled, then SAMPLE (default 20) sampled. Compares the whole-bed ratio
 # K_N = <sum 1/2 m v^2> / <sum 1/2 I w^2> over the sampled stage (block-averaged standard errors,
 # 10 blocks) and the T_z profile (LAMMPS: fix ave/chunk over absolute z in 1 d bins; stickslip: z
 # from the vibrating base, which moves over [0, 2A] = [0, 1] d, so profiles are compared for z > 5).
+# Further arguments key=value override scene keys of both runs (e.g. law.mu=10 law.kappa=0.75).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${1:-$root/build/release}
 t_eq=${2:-20}
 t_s=${3:-20}
+extra=()
+for kv in "${@:4}"; do extra+=(--set "$kv"); done
 stickslip=$build/stickslip
 command -v lmp >/dev/null || bash "$here/compare.sh" --install-only
 export OMP_NUM_THREADS=1
@@ -21,7 +24,7 @@ pin=(); command -v taskset >/dev/null && pin=(taskset -c 0)
 work=$(mktemp -d /tmp/stickslip-lammps-stats.XXXXXX)
 echo "# work directory: $work"
 stages="[{\"name\":\"equilibrate\",\"duration\":$t_eq,\"steps_per_tc\":10,\"sample\":false},{\"name\":\"sample\",\"duration\":$t_s,\"steps_per_tc\":10,\"sample\":true}]"
-common=(--scene "$here/scene.json" --set "stages=$stages" --set bin_width=1 --set blocks=10 --set sample_interval=0.01)
+common=(--scene "$here/scene.json" --set "stages=$stages" --set bin_width=1 --set blocks=10 --set sample_interval=0.01 "${extra[@]}")
 "$stickslip" bed "${common[@]}" --export-lammps "$work/in.bed" 2>/dev/null
 # Profile of T_z over the sampled stage (the last run of the deck), every 0.01 time units.
 dt=$(awk '/^timestep/ {t=$2} END {print t}' "$work/in.bed")
