@@ -38,7 +38,7 @@ struct Writer {
   void put_vector(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(v.size());
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put_string(const std::string& s) {
     put<std::uint64_t>(s.size());
@@ -70,7 +70,7 @@ struct Reader {
     const auto n = get<std::uint64_t>();
     if (n > (end - pos) / sizeof(T)) throw std::runtime_error("checkpoint is truncated or corrupt");
     v.resize(n);
-    std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), in.data() + pos, n * sizeof(T));  // memcpy from/to null is UB even for 0 bytes
     pos += n * sizeof(T);
   }
   std::string get_string() {
