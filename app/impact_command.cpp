@@ -39,6 +39,8 @@ int run_default(const Invocation& inv) {
                   r.sliding_fraction, std::string(to_string(r.regime)).c_str());
     }
   }
+  std::printf("# next: stickslip impact --help | stickslip table --paper --out beta.csv | "
+              "stickslip bed --out runs/paper (the paper's vibrated bed, ~30 s) | stickslip precision\n");
   return 0;
 }
 
