@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "collision/impact.hpp"
+#include "tests/collision/worked_examples.hpp"
 
 namespace {
 using namespace stickslip;
@@ -44,27 +45,12 @@ std::string describe(const ImpactSetup& s) {
 
 // ---- worked examples of DESIGN.md (independent exact solution) -----------------------------------
 
-struct Worked {
-  double kappa, mu, e_n, angle;
-  ContactKind kind;
-  EndRule rule;
-  double e_out, beta, sliding_fraction;
-};
-
-const Worked kWorked[] = {
-    {0.75, 0.5, 0.95, 30, ContactKind::pair, EndRule::overlap, 0.950000, 0.111439, 0.1626},
-    {2.0 / 7, 0.1, 0.95, 30, ContactKind::pair, EndRule::overlap, 0.950000, 0.181839, 0.9737},
-    {0.75, 10, 0.95, 10, ContactKind::pair, EndRule::overlap, 0.950000, -0.312922, 0.0026},
-    {2.0 / 7, 0.5, 0.95, 60, ContactKind::pair, EndRule::overlap, 0.950000, 0.941505, 0.5903},
-    {0.75, 0.5, 0.95, 50, ContactKind::wall, EndRule::overlap, 0.950000, 0.473535, 0.4883},
-    {0.75, 0.5, 0.85, 30, ContactKind::pair, EndRule::force, 0.854558, 0.237206, 0.1702},
-    {2.0 / 7, 0.5, 0.95, 80, ContactKind::pair, EndRule::overlap, 0.950000, -0.398045, 0.9954},
-};
+using testing_data::kWorkedExamples;
 
 TEST(Cvode, WorkedExamplesOfDesign) {
   for (Integrator integrator : {Integrator::cvode_bdf, Integrator::cvode_adams}) {
     for (double rtol : {1e-10, 1e-12}) {
-      for (const Worked& w : kWorked) {
+      for (const auto& w : kWorkedExamples) {
         const ImpactSetup s = make_setup(w.kappa, w.mu, w.e_n, w.angle, w.kind, w.rule);
         SCOPED_TRACE(std::string(to_string(integrator)) + " rtol " + std::to_string(rtol) + " " + describe(s));
         const ImpactResult r = solve_impact(s, cvode(integrator, rtol));

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "collision/impact.hpp"
+#include "tests/collision/worked_examples.hpp"
 
 namespace {
 using namespace stickslip;
@@ -21,26 +22,11 @@ ImpactResult run(double kappa, double mu, double e_n, double angle, contact::Con
   return solve_impact(s, IntegratorSettings{});
 }
 
-// DESIGN.md "Worked examples" (independent exact solution).
-struct Worked {
-  double kappa, mu, e_n, angle;
-  contact::ContactKind kind;
-  contact::EndRule rule;
-  double e_out, beta, sliding_fraction;
-};
 
 TEST(Reference, WorkedExamplesOfDesign) {
   using contact::ContactKind;
   using contact::EndRule;
-  const Worked cases[] = {
-      {0.75, 0.5, 0.95, 30, ContactKind::pair, EndRule::overlap, 0.950000, 0.111439, 0.1626},
-      {2.0 / 7, 0.1, 0.95, 30, ContactKind::pair, EndRule::overlap, 0.950000, 0.181839, 0.9737},
-      {0.75, 10, 0.95, 10, ContactKind::pair, EndRule::overlap, 0.950000, -0.312922, 0.0026},
-      {2.0 / 7, 0.5, 0.95, 60, ContactKind::pair, EndRule::overlap, 0.950000, 0.941505, 0.5903},
-      {0.75, 0.5, 0.95, 50, ContactKind::wall, EndRule::overlap, 0.950000, 0.473535, 0.4883},
-      {0.75, 0.5, 0.85, 30, ContactKind::pair, EndRule::force, 0.854558, 0.237206, 0.1702},
-      {2.0 / 7, 0.5, 0.95, 80, ContactKind::pair, EndRule::overlap, 0.950000, -0.398045, 0.9954},
-  };
+  const auto& cases = testing_data::kWorkedExamples;
   for (const auto& c : cases) {
     const auto r = run(c.kappa, c.mu, c.e_n, c.angle, c.kind, c.rule);
     SCOPED_TRACE(testing::Message() << "kappa " << c.kappa << " mu " << c.mu << " angle " << c.angle);
