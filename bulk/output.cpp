@@ -110,9 +110,12 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   // profiles.csv
   std::ostringstream p;
   p << meta << "# samples: " << st.samples << ", sampled_time: " << st.sampled_time << '\n'
-    << "# columns: z [d] from the vibrating base (bin centre), count = particle-samples in the bin\n"
+    << "# columns: z [d] from the vibrating base (bin centre), count = particle-samples in the bin;\n"
+    << "# *_err = standard error over the sampling blocks in which the bin is populated (blocks_populated; "
+       "empty where fewer than two)\n"
     << "z,count,volume_fraction,T_x,T_y,T_z,T_Rx,T_Ry,T_Rz,T,T_R,T_x_over_T_Rx,T_y_over_T_Ry,T_z_over_T_Rz,T_over_T_R,"
-       "mean_vx,mean_vy,mean_vz,mean_Omega_x,mean_Omega_y,mean_Omega_z\n";
+       "mean_vx,mean_vy,mean_vz,mean_Omega_x,mean_Omega_y,mean_Omega_z,blocks_populated,volume_fraction_err,"
+       "T_x_err,T_y_err,T_z_err,T_Rx_err,T_Ry_err,T_Rz_err\n";
   int last = 0;
   for (int k = 0; k < static_cast<int>(st.profile.size()); ++k)
     if (st.profile[k].count > 0) last = k;
@@ -126,7 +129,19 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
                   r.z, r.count, r.volume_fraction, r.T[0], r.T[1], r.T[2], r.TR[0], r.TR[1], r.TR[2], T, TR,
                   ratio(r.T[0], r.TR[0]), ratio(r.T[1], r.TR[1]), ratio(r.T[2], r.TR[2]), ratio(T, TR), r.mean_v[0],
                   r.mean_v[1], r.mean_v[2], r.mean_omega[0], r.mean_omega[1], r.mean_omega[2]);
-    p << line;
+    std::string row(line);
+    row.pop_back();  // the newline
+    const ProfileRow& e = st.profile_stderr[k];
+    std::snprintf(line, sizeof line, ",%.0f", e.count);
+    row += line;
+    for (double v : {e.volume_fraction, e.T[0], e.T[1], e.T[2], e.TR[0], e.TR[1], e.TR[2]}) {
+      if (e.count >= 2)
+        std::snprintf(line, sizeof line, ",%.4g", v);
+      else
+        std::snprintf(line, sizeof line, ",");
+      row += line;
+    }
+    p << row << '\n';
   }
 
   // contacts.csv

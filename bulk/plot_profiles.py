@@ -61,9 +61,12 @@ def main(out):
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for key, style in (("T_x", "s-"), ("T_y", "o-"), ("T_z", "^-"), ("T_Rx", "v--"), ("T_Ry", "d--"), ("T_Rz", "<--")):
-        ax.plot(z, [r[key] for r in rows], style, ms=3, label=key.replace("T_R", "T_R,"))
+        err = [r.get(key + "_err", math.nan) for r in rows]
+        err = None if all(math.isnan(e) for e in err) else [0.0 if math.isnan(e) else e for e in err]
+        ax.errorbar(z, [r[key] for r in rows], yerr=err, fmt=style, ms=3, elinewidth=0.6, capsize=0,
+                    label=key.replace("T_R", "T_R,"))
     ax.set_xlabel("z/d from the vibrating base")
-    ax.set_ylabel("T / U_0²")
+    ax.set_ylabel("T / U_0²  (bars: block standard errors)")
     ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.set_title(title, fontsize=9)

@@ -1,6 +1,7 @@
 #include "bulk/sampler.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -138,6 +139,35 @@ void mean_stderr(const std::vector<double>& x, double& mean, double& stderr_out)
   stderr_out = std::sqrt(var / static_cast<double>(x.size()));
 }
 
+// Per bin and field, the standard error of the block values (blocks where the bin is populated).
+std::vector<ProfileRow> profile_errors(const std::vector<std::vector<ProfileRow>>& blocks,
+                                       const std::vector<ProfileRow>& all) {
+  std::vector<ProfileRow> err(all.size());
+  constexpr int kFields = 13;
+  auto fields = [](ProfileRow& r) {
+    return std::array<double*, kFields>{&r.volume_fraction, &r.T[0],          &r.T[1],          &r.T[2],
+                                        &r.TR[0],           &r.TR[1],         &r.TR[2],         &r.mean_v[0],
+                                        &r.mean_v[1],       &r.mean_v[2],     &r.mean_omega[0], &r.mean_omega[1],
+                                        &r.mean_omega[2]};
+  };
+  for (std::size_t bin = 0; bin < all.size(); ++bin) {
+    err[bin].z = all[bin].z;
+    std::vector<ProfileRow> populated;
+    for (const auto& rows : blocks)
+      if (bin < rows.size() && rows[bin].count > 0) populated.push_back(rows[bin]);
+    err[bin].count = static_cast<double>(populated.size());
+    if (populated.size() < 2) continue;
+    auto out = fields(err[bin]);
+    for (int f = 0; f < kFields; ++f) {
+      std::vector<double> x;
+      for (auto& r : populated) x.push_back(*fields(r)[f]);
+      double mean = 0;
+      mean_stderr(x, mean, *out[f]);
+    }
+  }
+  return err;
+}
+
 }  // namespace
 
 BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interval, double median_beta) {
@@ -200,9 +230,11 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
 
   // Per-block values for the standard errors.
   std::vector<double> ket, ker, k, kn, to;
+  std::vector<std::vector<ProfileRow>> block_rows;
   for (int b = 0; b < s.blocks; ++b) {
     if (s.block_samples[b] == 0) continue;
     const auto rows = profile_of(s, scene, b);
+    block_rows.push_back(rows);
     const auto h = height_average(rows, st.bed_height);
     ket.push_back(h.ke_t);
     ker.push_back(h.ke_r);
@@ -212,6 +244,7 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
     if (sl < 0) to.push_back(-g / sl);
   }
   st.blocks_used = static_cast<int>(ket.size());
+  st.profile_stderr = profile_errors(block_rows, st.profile);
   double m;
   mean_stderr(ket, m, st.KE_T_stderr);
   mean_stderr(ker, m, st.KE_R_stderr);

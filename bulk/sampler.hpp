@@ -45,6 +45,9 @@ struct ProfileRow {
 
 struct BedStatistics {
   std::vector<ProfileRow> profile;
+  // Standard error of each field of `profile` over the blocks in which the bin is populated
+  // (count = number of such blocks; 0 where fewer than two).
+  std::vector<ProfileRow> profile_stderr;
   long samples = 0;
   int blocks_used = 0;
   double sampled_time = 0.0;

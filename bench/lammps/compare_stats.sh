@@ -35,10 +35,12 @@ import sys
 path, every, steps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 lines = open(path).read().splitlines()
 last_run = max(i for i, l in enumerate(lines) if l.startswith("run "))
-nfreq = (steps // every) * every
+# Ten blocks (one output each) for standard errors, as stickslip's profile errors.
+nrepeat = max(1, steps // 10 // every)
+nfreq = nrepeat * every
 extra = ["compute zc all chunk/atom bin/1d z 0.0 1.0 units box",
          "variable vz2 atom vz*vz",
-         f"fix tz all ave/chunk {every} {steps // every} {nfreq} zc density/number vz v_vz2 file tz.profile",
+         f"fix tz all ave/chunk {every} {nrepeat} {nfreq} zc density/number vz v_vz2 file tz.profile",
          f"thermo {every}"]
 lines[last_run:last_run] = extra
 open(path, "w").write("\n".join(lines) + "\n")
@@ -76,25 +78,43 @@ print(f"K_N (whole bed, <KE_T>/<KE_R>):  stickslip {s['K_number_weighted']:.4f} 
       f"   lammps {K:.4f} +- {err:.4f}   ({len(data)} lammps samples, {s['samples']} stickslip samples)")
 n = s["N"]
 print(f"KE_T per particle / U_0^2:       lammps {sum(ke) / len(ke) / n / u0**2:.4f}")
-# T_z profile: lammps last block of tz.profile: chunk coord ncount density vz vz2
-prof, block = {}, []
+# T_z profiles with block standard errors. LAMMPS: the blocks of tz.profile (chunk coord ncount
+# density vz vz2), z absolute; stickslip: profiles.csv T_z and T_z_err, z from the vibrating base.
+blocks_l, block = [], None
 for line in open(f"{work}/tz.profile"):
     if line.startswith("#"):
         continue
     p = line.split()
     if len(p) == 3:
-        block = []
+        block = {}
+        blocks_l.append(block)
         continue
-    block.append([float(x) for x in p])
-lmp = {round(r[1] - 0.5): 0.5 * (r[5] - r[4] ** 2) / u0**2 for r in block if r[2] > 0}
+    r = [float(x) for x in p]
+    if r[2] > 0:
+        block[round(r[1] - 0.5)] = 0.5 * (r[5] - r[4] ** 2) / u0**2
+def mean_err(xs):
+    m = sum(xs) / len(xs)
+    e = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else math.nan
+    return m, e
+lmp = {}
+for z in {z for b in blocks_l for z in b}:
+    xs = [b[z] for b in blocks_l if z in b]
+    if len(xs) >= 2:
+        lmp[z] = mean_err(xs)
 ours = {}
-for line in open(f"{work}/stickslip/profiles.csv"):
-    if line.startswith("#") or line.startswith("z,"):
-        continue
-    p = line.split(",")
-    ours[round(float(p[0]) - 0.5)] = (float(p[1]), float(p[5]))
-print("z_bin  T_z(stickslip)  T_z(lammps)   [T_z = 1/2 <(v_z - <v_z>)^2>/U_0^2]")
+lines = [l for l in open(f"{work}/stickslip/profiles.csv") if not l.startswith("#")]
+head = lines[0].strip().split(",")
+col = {k: i for i, k in enumerate(head)}
+for line in lines[1:]:
+    p = line.strip().split(",")
+    err = float(p[col["T_z_err"]]) if p[col["T_z_err"]] else math.nan
+    ours[round(float(p[col["z"]]) - 0.5)] = (float(p[col["count"]]), float(p[col["T_z"]]), err)
+print(f"T_z = 1/2 <(v_z - <v_z>)^2>/U_0^2 +- standard error over blocks ({len(blocks_l)} lammps blocks, "
+      f"{s['blocks']} stickslip blocks); bins with > 1000 stickslip particle-samples")
+print("z_bin   T_z(stickslip)          T_z(lammps)             difference/combined error")
 for z in range(0, 80, 5):
-    if z in ours and z in lmp and ours[z][0] > 100:
-        print(f"{z:5d}  {ours[z][1]:14.4f}  {lmp[z]:11.4f}")
+    if z in ours and z in lmp and ours[z][0] > 1000:
+        a, ea = ours[z][1], ours[z][2]
+        b, eb = lmp[z]
+        print(f"{z:5d}   {a:.4f} +- {ea:.4f}      {b:.4f} +- {eb:.4f}      {(a - b) / math.hypot(ea, eb):+.2f}")
 PY

@@ -98,6 +98,21 @@ TEST(BedPhysics, FrictionlessVibratedBedKeepsZeroHorizontalMomentumAndNoRotation
     EXPECT_EQ(w.y, 0.0);
     EXPECT_EQ(w.z, 0.0);
   }
+  // Profile error bars: populated bins have one value per block and a positive standard error
+  // (this short run from a lattice is a transient, so the error need not be small); rotation is
+  // absent, so its errors are exactly zero.
+  const BedStatistics st = analyse(bed.sampler(), s, s.sample_interval, bed.median_pair_beta());
+  ASSERT_EQ(st.profile_stderr.size(), st.profile.size());
+  int checked = 0;
+  for (std::size_t k = 0; k < st.profile.size(); ++k) {
+    if (st.profile[k].count < 100) continue;
+    ++checked;
+    const ProfileRow& e = st.profile_stderr[k];
+    EXPECT_EQ(e.count, s.blocks);
+    EXPECT_GT(e.T[2], 0.0);
+    EXPECT_EQ(e.TR[0], 0.0);
+  }
+  EXPECT_GT(checked, 3);
 }
 
 // Eq. (6), T_o = √2 U_0²/(π Nd²(1 − e_n²)), is the leading order in ε = Nd²(1 − e_n²) of the
