@@ -6,8 +6,8 @@
 # Scene: bench/lammps/scene.json with two stages at dt = t_c/10: EQUILIBRATE (default 20) not
 # sampled, then SAMPLE (default 20) sampled. Compares the whole-bed ratio
 # K_N = <sum 1/2 m v^2> / <sum 1/2 I w^2> over the sampled stage (block-averaged standard errors,
-# 10 blocks) and the T_z profile (LAMMPS: fix ave/chunk over absolute z in 1 d bins; stickslip: z
-# from the vibrating base, which moves over [0, 2A] = [0, 1] d, so profiles are compared for z > 5).
+# 10 blocks) and the T_z profile in 1 d bins of z from the vibrating base (LAMMPS: fix ave/chunk
+# over an atom-style variable z - z_wall(t)), with block standard errors on both sides.
 # Further arguments key=value override scene keys of both runs (e.g. law.mu=10 law.kappa=0.75).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -38,7 +38,16 @@ last_run = max(i for i, l in enumerate(lines) if l.startswith("run "))
 # Ten blocks (one output each) for standard errors, as stickslip's profile errors.
 nrepeat = max(1, steps // 10 // every)
 nfreq = nrepeat * every
-extra = ["compute zc all chunk/atom bin/1d z 0.0 1.0 units box",
+# Bins of z measured from the vibrating base, as stickslip's: the wiggle wall is at
+# A (1 - cos(2 pi t / P)), and an atom-style variable gives each atom its 1 d bin above it.
+wiggle = [l.split() for l in lines if " wiggle z " in l]
+if not wiggle:
+    sys.exit("compare_stats.sh: the deck has no wiggle wall")
+w = wiggle[0]
+amplitude, period = w[w.index("wiggle") + 2], w[w.index("wiggle") + 3]
+extra = [f"variable zwall equal {amplitude}*(1.0-cos(2.0*PI*time/{period}))",
+         "variable zbin atom floor(z-v_zwall)+1",
+         "compute zc all chunk/atom v_zbin nchunk once limit 1000 exact ids every",
          "variable vz2 atom vz*vz",
          f"fix tz all ave/chunk {every} {nrepeat} {nfreq} zc density/number vz v_vz2 file tz.profile",
          f"thermo {every}"]
@@ -78,8 +87,9 @@ print(f"K_N (whole bed, <KE_T>/<KE_R>):  stickslip {s['K_number_weighted']:.4f} 
       f"   lammps {K:.4f} +- {err:.4f}   ({len(data)} lammps samples, {s['samples']} stickslip samples)")
 n = s["N"]
 print(f"KE_T per particle / U_0^2:       lammps {sum(ke) / len(ke) / n / u0**2:.4f}")
-# T_z profiles with block standard errors. LAMMPS: the blocks of tz.profile (chunk coord ncount
-# density vz vz2), z absolute; stickslip: profiles.csv T_z and T_z_err, z from the vibrating base.
+# T_z profiles with block standard errors, z from the vibrating base in both. LAMMPS: the blocks
+# of tz.profile (chunk ncount density vz vz2; chunk k = [k - 1, k) d); stickslip: profiles.csv
+# T_z and T_z_err.
 blocks_l, block = [], None
 for line in open(f"{work}/tz.profile"):
     if line.startswith("#"):
@@ -90,8 +100,8 @@ for line in open(f"{work}/tz.profile"):
         blocks_l.append(block)
         continue
     r = [float(x) for x in p]
-    if r[2] > 0:
-        block[round(r[1] - 0.5)] = 0.5 * (r[5] - r[4] ** 2) / u0**2
+    if r[1] > 0:
+        block[round(r[0]) - 1] = 0.5 * (r[4] - r[3] ** 2) / u0**2
 def mean_err(xs):
     m = sum(xs) / len(xs)
     e = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else math.nan
