@@ -122,9 +122,15 @@ for line in lines[1:]:
 print(f"T_z = 1/2 <(v_z - <v_z>)^2>/U_0^2 +- standard error over blocks ({len(blocks_l)} lammps blocks, "
       f"{s['blocks']} stickslip blocks); bins with > 1000 stickslip particle-samples")
 print("z_bin   T_z(stickslip)          T_z(lammps)             difference/combined error")
-for z in range(0, 80, 5):
-    if z in ours and z in lmp and ours[z][0] > 1000:
+chi2 = []
+for z in sorted(ours):
+    if z in lmp and ours[z][0] > 1000 and not math.isnan(ours[z][2]):
         a, ea = ours[z][1], ours[z][2]
         b, eb = lmp[z]
-        print(f"{z:5d}   {a:.4f} +- {ea:.4f}      {b:.4f} +- {eb:.4f}      {(a - b) / math.hypot(ea, eb):+.2f}")
+        d = (a - b) / math.hypot(ea, eb)
+        chi2.append(d * d)
+        if z % 5 == 0:
+            print(f"{z:5d}   {a:.4f} +- {ea:.4f}      {b:.4f} +- {eb:.4f}      {d:+.2f}")
+if chi2:
+    print(f"all {len(chi2)} bins: chi2/bin = {sum(chi2) / len(chi2):.2f} (neighbouring bins are correlated)")
 PY
