@@ -149,7 +149,8 @@ int Bed::open_contact(int i, int j, const Vec3& normal, const collision::BodySta
   a.in_use = true;
   a.rec.i = i;
   a.rec.j = j;
-  a.rec.t_start = clock_.time - scene_.dt(scene_.stages[clock_.stage]);
+  // The first force acts at this step, over the half-kicks around it: from clock − dt/2.
+  a.rec.t_start = clock_.time - 0.5 * scene_.dt(scene_.stages[clock_.stage]);
   a.rec.normal = normal;
   a.rec.pre = pre;
   const double s = norm(slip);
@@ -170,7 +171,7 @@ int Bed::open_contact(int i, int j, const Vec3& normal, const collision::BodySta
 void Bed::close_contact(int id, const collision::BodyState& post) {
   ActiveContact& a = active_[id];
   a.rec.post = post;
-  a.rec.t_end = clock_.time;
+  a.rec.t_end = clock_.time - 0.5 * scene_.dt(scene_.stages[clock_.stage]);  // found apart now: last force a step ago
   ++contacts_ended_;
   if (static_cast<long>(records_.size()) < scene_.max_contact_records) {
     finish_contact(a, scene_);

@@ -139,7 +139,8 @@ void mean_stderr(const std::vector<double>& x, double& mean, double& stderr_out)
   stderr_out = std::sqrt(var / static_cast<double>(x.size()));
 }
 
-// Per bin and field, the standard error of the block values (blocks where the bin is populated).
+// Per bin and field, the standard error of the block values: over the blocks where the bin is
+// populated, except the volume fraction, which is 0 in the others.
 std::vector<ProfileRow> profile_errors(const std::vector<std::vector<ProfileRow>>& blocks,
                                        const std::vector<ProfileRow>& all) {
   std::vector<ProfileRow> err(all.size());
@@ -158,12 +159,16 @@ std::vector<ProfileRow> profile_errors(const std::vector<std::vector<ProfileRow>
     err[bin].count = static_cast<double>(populated.size());
     if (populated.size() < 2) continue;
     auto out = fields(err[bin]);
-    for (int f = 0; f < kFields; ++f) {
+    for (int f = 1; f < kFields; ++f) {  // temperatures and means: defined where the bin is populated
       std::vector<double> x;
       for (auto& r : populated) x.push_back(*fields(r)[f]);
       double mean = 0;
       mean_stderr(x, mean, *out[f]);
     }
+    std::vector<double> phi;  // the volume fraction is 0 in a block where the bin is empty
+    for (const auto& rows : blocks) phi.push_back(bin < rows.size() ? rows[bin].volume_fraction : 0.0);
+    double mean = 0;
+    mean_stderr(phi, mean, err[bin].volume_fraction);
   }
   return err;
 }

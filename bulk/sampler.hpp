@@ -61,7 +61,7 @@ struct BedStatistics {
   double T_o_eq6 = 0;   // √2 U_0²/(π Nd²(1 − e_n²))
   double T_o_eq7 = 0;   // √2 U_0²/(π Nd²[(1 − e_n²) + (1 − β²)]), β = median binary pair β
   double T_o_eq8 = 0;   // with Î/(1+Î)(1 − β²) + (T_R,o/T_o)(1 − β²)/(1+Î)
-  double T_Ro_over_T_o = 0;  // from the profile at the top of the fit range
+  double T_Ro_over_T_o = 0;  // count-weighted mean of T_R/T over the fit range
 };
 
 struct ContactStatistics {

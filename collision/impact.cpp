@@ -164,17 +164,19 @@ void measure_outcome(ImpactResult& r) {
   e.delta_rotational = (rot1 - rot0) / unit;
   e.delta_total = e.delta_translational + e.delta_rotational;
   // Eqs. (1)–(3), normalised: g = v_s/|G| (= n̂ × G up to a rotation by 90° about n̂, same norm),
-  // Ω_ij = R(ω_i + ω_j)/|G|. E_exch = η₂ |Ω_ij · (n̂ × g)|, η₂ = ½(1+β) Î/(1+Î).
+  // Ω_ij = R(ω_i + ω_j)/|G|. E_exch = η₂ |Ω_ij · (n̂ × g)|, η₂ = ½(1+β) Î/(1+Î) for a pair. A wall
+  // has infinite mass: the reduced mass is m instead of m/2, the tangential impulse and so η₂ are
+  // doubled, and eq. (3) has ½ where the pair has ¼.
   const double I_hat = contact::kInertiaFactor;
-  const double eta2 = 0.5 * (1.0 + r.beta) * I_hat / (1.0 + I_hat);
+  const double reduced = pair ? 0.5 : 1.0;  // reduced mass over m
+  const double eta2 = reduced * (1.0 + r.beta) * I_hat / (1.0 + I_hat);
   const Vec3 g = vs0 / s.speed;
   const Vec3 Omega = (R / s.speed) * (r.pre.omega_i + (pair ? r.pre.omega_j : Vec3{}));
   e.exchange = eta2 * std::abs(dot(Omega, cross(f.n, g)));
   e.theta = e.delta_total != 0.0 ? e.exchange / std::abs(e.delta_total) : 0.0;
   const double gn = vn0 / s.speed;
-  e.delta_total_formula = pair ? -0.25 * (1 - r.e_n * r.e_n) * gn * gn -
-                                     I_hat / (1 + I_hat) * 0.25 * (1 - r.beta * r.beta) * norm2(g)
-                               : 0.0;
+  e.delta_total_formula = -0.5 * reduced * (1 - r.e_n * r.e_n) * gn * gn -
+                          I_hat / (1 + I_hat) * 0.5 * reduced * (1 - r.beta * r.beta) * norm2(g);
 }
 
 ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& settings) {

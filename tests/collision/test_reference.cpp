@@ -124,6 +124,34 @@ TEST(Reference, EnergyTermsMatchEquationsOneToThree) {
   EXPECT_NEAR(still.energy.delta_total, still.energy.delta_total_formula, 1e-12);
 }
 
+// E_exch is the part of the rotational-energy change that is linear in the pre-collision spin:
+// with the same contact-point velocity G (so the same β and impulse), the change with spin minus
+// the change without is ±E_exch, for a pair (η₂ = ½(1+β)Î/(1+Î)) and for a wall (η₂ doubled:
+// reduced mass m). Eq. (3), with ¼ → ½ for the wall, holds with spin too.
+TEST(Reference, ExchangeTermIsTheSpinLinearPartOfTheRotationalChange) {
+  for (auto kind : {contact::ContactKind::pair, contact::ContactKind::wall}) {
+    for (double angle : {20.0, 50.0, 80.0}) {
+      ImpactSetup s;
+      s.law.kappa = 0.75;
+      s.law.mu = 0.4;
+      s.law.e_n = 0.9;
+      s.contact = kind;
+      s.angle_deg = angle;
+      const auto still = solve_impact(s, IntegratorSettings{});
+      s.spin_i = {0.0, 0.0, 0.9};  // about n̂ × k̂: Ω · (n̂ × g) ≠ 0
+      if (kind == contact::ContactKind::pair) s.spin_j = {0.0, 0.0, -0.3};
+      const auto spun = solve_impact(s, IntegratorSettings{});
+      const std::string where = std::string(contact::to_string(kind)) + " angle " + std::to_string(angle);
+      ASSERT_NEAR(spun.beta, still.beta, 1e-9) << where;
+      EXPECT_GT(spun.energy.exchange, 1e-3) << where;
+      EXPECT_NEAR(std::abs(spun.energy.delta_rotational - still.energy.delta_rotational), spun.energy.exchange,
+                  1e-9) << where;
+      EXPECT_NEAR(spun.energy.delta_total, spun.energy.delta_total_formula, 1e-10) << where;
+      EXPECT_NEAR(still.energy.delta_total, still.energy.delta_total_formula, 1e-10) << where;
+    }
+  }
+}
+
 TEST(Reference, PairAndWallShareTheDimensionlessMap) {
   for (double angle : {5.0, 30.0, 55.0, 85.0}) {
     const auto p = run(0.75, 0.5, 0.95, angle, contact::ContactKind::pair);
