@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Statistics side by side: `stickslip bed` and LAMMPS on the same scene from the same initial state.
 #
-#   bench/lammps/compare_stats.sh [BUILD_DIR] [EQUILIBRATE] [SAMPLE] [key=value ...]
+#   [STICKSLIP_CORE=c] bench/lammps/compare_stats.sh [BUILD_DIR] [EQUILIBRATE] [SAMPLE] [key=value ...]
 #
 # Scene: bench/lammps/scene.json with two stages at dt = t_c/10: EQUILIBRATE (default 20) not
 # sampled, then SAMPLE (default 20) sampled. Compares the whole-bed ratio
@@ -20,7 +20,7 @@ for kv in "${@:4}"; do extra+=(--set "$kv"); done
 stickslip=$build/stickslip
 command -v lmp >/dev/null || bash "$here/compare.sh" --install-only
 export OMP_NUM_THREADS=1
-pin=(); command -v taskset >/dev/null && pin=(taskset -c 0)
+pin=(); command -v taskset >/dev/null && pin=(taskset -c "${STICKSLIP_CORE:-0}")
 work=$(mktemp -d /tmp/stickslip-lammps-stats.XXXXXX)
 echo "# work directory: $work"
 stages="[{\"name\":\"equilibrate\",\"duration\":$t_eq,\"steps_per_tc\":10,\"sample\":false},{\"name\":\"sample\",\"duration\":$t_s,\"steps_per_tc\":10,\"sample\":true}]"
