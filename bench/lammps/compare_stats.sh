@@ -86,7 +86,18 @@ err = math.sqrt(sum((x - mean) ** 2 for x in kb) / (len(kb) - 1) / len(kb))
 print(f"K_N (whole bed, <KE_T>/<KE_R>):  stickslip {s['K_number_weighted']:.4f} +- {s['K_number_weighted_stderr']:.4f}"
       f"   lammps {K:.4f} +- {err:.4f}   ({len(data)} lammps samples, {s['samples']} stickslip samples)")
 n = s["N"]
-print(f"KE_T per particle / U_0^2:       lammps {sum(ke) / len(ke) / n / u0**2:.4f}")
+# stickslip: from its profiles, sum over bins of count x (T_x + T_y + T_z + mean-flow energy).
+prof = [l for l in open(f"{work}/stickslip/profiles.csv") if not l.startswith("#")]
+hdr = {k: i for i, k in enumerate(prof[0].strip().split(","))}
+tot = cnt = 0.0
+for line in prof[1:]:
+    p = line.strip().split(",")
+    c = float(p[hdr["count"]])
+    t = sum(float(p[hdr[k]]) for k in ("T_x", "T_y", "T_z"))
+    t += 0.5 * sum(float(p[hdr[k]]) ** 2 for k in ("mean_vx", "mean_vy", "mean_vz"))
+    tot += c * t
+    cnt += c
+print(f"KE_T per particle / U_0^2:       stickslip {tot / cnt:.4f}   lammps {sum(ke) / len(ke) / n / u0**2:.4f}")
 # T_z profiles with block standard errors, z from the vibrating base in both. LAMMPS: the blocks
 # of tz.profile (chunk ncount density vz vz2; chunk k = [k - 1, k) d); stickslip: profiles.csv
 # T_z and T_z_err.
