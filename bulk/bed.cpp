@@ -155,17 +155,29 @@ int Bed::open_contact(int i, int j, const Vec3& normal, const collision::BodySta
   a.rec.pre = pre;
   const double s = norm(slip);
   a.slip_direction = s > 0 ? slip / s : Vec3{};
-  // Binary: no other contact of i or j in progress now (and none starts before this one ends).
-  for (int other : active_list_) {
-    ContactRecord& o = active_[other].rec;
-    const bool shares = o.i == i || o.i == j || (o.j >= 0 && (o.j == i || o.j == j));
-    if (shares) {
-      o.binary = false;
-      a.rec.binary = false;
+  active_list_.push_back(id);
+  opened_.push_back(id);  // checked for overlaps at the end of the step (mark_overlapping_contacts)
+  return id;
+}
+
+// Binary: no other contact of i or j exerts force while this one does. Run at the end of a step,
+// after the contacts that ended in it (last force a step ago) are closed, for the contacts that
+// began in it (first force now): a contact beginning on the step another of the same particle
+// ends does not overlap it.
+void Bed::mark_overlapping_contacts() {
+  for (int id : opened_) {
+    ContactRecord& a = active_[id].rec;
+    for (int other : active_list_) {
+      if (other == id) continue;
+      ContactRecord& o = active_[other].rec;
+      const bool shares = o.i == a.i || o.i == a.j || (o.j >= 0 && (o.j == a.i || o.j == a.j));
+      if (shares) {
+        o.binary = false;
+        a.binary = false;
+      }
     }
   }
-  active_list_.push_back(id);
-  return id;
+  opened_.clear();
 }
 
 void Bed::close_contact(int id, const collision::BodyState& post) {
@@ -421,20 +433,18 @@ void Bed::advance(long steps) {
     }
 
     if constexpr (Sampling) {
-      // Contacts that ended this step: the post-collision state is the full-step velocity, i.e.
-      // after the second half-kick (computed with the same expression as the kick itself).
+      // Contacts that ended this step (found apart; their last force acted a step ago): the
+      // post-collision state is the half-step velocity now, which holds the whole of that last
+      // force and nothing of this step's forces (a contact of the same particle beginning now
+      // does not leak into it). With no other force it is the impact solver's post state.
       for (const Ending& en : ending) {
-        auto full_v = [&](int p) { return v_[p] + (half_dt * inv_m) * f_[p]; };
-        auto full_w = [&](int p) {
-          if constexpr (kRotation) return w_[p] + (half_dt * inv_I) * torque_[p];
-          return w_[p];
-        };
         const Vec3 vw = en.j == kBottomWall ? v_wall : Vec3{};
-        collision::BodyState post{full_v(en.i) - vw, en.j >= 0 ? full_v(en.j) : Vec3{}, full_w(en.i),
-                                  en.j >= 0 ? full_w(en.j) : Vec3{}};
+        collision::BodyState post{v_[en.i] - vw, en.j >= 0 ? v_[en.j] : Vec3{}, w_[en.i],
+                                  en.j >= 0 ? w_[en.j] : Vec3{}};
         close_contact(en.id, post);
       }
       ending.clear();
+      mark_overlapping_contacts();
     }
     ++clock_.total_steps;
   }

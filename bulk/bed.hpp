@@ -106,6 +106,8 @@ class Bed {
   std::vector<ActiveContact> active_;
   std::vector<int> free_active_;
   std::vector<int> active_list_;  // indices in use
+  std::vector<int> opened_;       // contacts begun in the current step; empty between steps
+  void mark_overlapping_contacts();
   std::vector<ContactRecord> records_;
   long contacts_ended_ = 0;
   long builds_ = 0;
