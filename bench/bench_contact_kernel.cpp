@@ -205,9 +205,9 @@ void single(benchmark::State& state, const Variant& v) {
   set_counters(state, 1, l);
 }
 
+// Times the AoS batch kernel over the list l (shared by batch_aos and batch_sorted).
 template <class Law>
-void batch_aos(benchmark::State& state, const Variant& v) {
-  const ContactList l = make_contacts(v, kBatchCount, 11);
+void time_batch_aos(benchmark::State& state, const ContactList& l) {
   std::vector<ContactOutput> out(l.records.size());
   std::vector<Vec3> history_out(l.records.size());
   for (auto _ : state) {
@@ -220,6 +220,11 @@ void batch_aos(benchmark::State& state, const Variant& v) {
 }
 
 template <class Law>
+void batch_aos(benchmark::State& state, const Variant& v) {
+  time_batch_aos<Law>(state, make_contacts(v, kBatchCount, 11));
+}
+
+template <class Law>
 void batch_sorted(benchmark::State& state, const Variant& v) {
   ContactList l = make_contacts(v, kBatchCount, 11);
   if constexpr (Law::friction) {
@@ -228,15 +233,7 @@ void batch_sorted(benchmark::State& state, const Variant& v) {
       return !Law::evaluate(l.coefficients, r.state, h, l.dt).sliding;
     });
   }
-  std::vector<ContactOutput> out(l.records.size());
-  std::vector<Vec3> history_out(l.records.size());
-  for (auto _ : state) {
-    evaluate_batch_aos<Law>(l, out.data(), history_out.data());
-    benchmark::DoNotOptimize(out.data());
-    benchmark::DoNotOptimize(history_out.data());
-    benchmark::ClobberMemory();
-  }
-  set_counters(state, l.records.size(), l);
+  time_batch_aos<Law>(state, l);
 }
 
 template <class Law>

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "collision/impact.hpp"
-#include "tests/collision/worked_examples.hpp"
+#include "tests/collision/impact_fixtures.hpp"
 
 namespace {
 using namespace stickslip;
@@ -18,17 +18,7 @@ using namespace stickslip::collision;
 using contact::ContactKind;
 using contact::EndRule;
 
-ImpactSetup make_setup(double kappa, double mu, double e_n, double angle, ContactKind kind = ContactKind::pair,
-                       EndRule rule = EndRule::overlap) {
-  ImpactSetup s;
-  s.law.kappa = kappa;
-  s.law.mu = mu;
-  s.law.e_n = e_n;
-  s.law.end_rule = rule;
-  s.contact = kind;
-  s.angle_deg = angle;
-  return s;
-}
+using testing_data::make_setup;
 
 IntegratorSettings cvode(Integrator integrator, double rtol) {
   IntegratorSettings is;

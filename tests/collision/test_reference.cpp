@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "collision/impact.hpp"
-#include "tests/collision/worked_examples.hpp"
+#include "tests/collision/impact_fixtures.hpp"
 
 namespace {
 using namespace stickslip;
@@ -12,14 +12,7 @@ using namespace stickslip::collision;
 
 ImpactResult run(double kappa, double mu, double e_n, double angle, contact::ContactKind kind = contact::ContactKind::pair,
                  contact::EndRule rule = contact::EndRule::overlap) {
-  ImpactSetup s;
-  s.law.kappa = kappa;
-  s.law.mu = mu;
-  s.law.e_n = e_n;
-  s.law.end_rule = rule;
-  s.contact = kind;
-  s.angle_deg = angle;
-  return solve_impact(s, IntegratorSettings{});
+  return solve_impact(testing_data::make_setup(kappa, mu, e_n, angle, kind, rule), IntegratorSettings{});
 }
 
 

@@ -1,9 +1,23 @@
-// The seven worked examples of DESIGN.md (an independent exact solution, printed to 6 digits):
-// the reference and CVODE tests both check against them.
+// Shared by the collision tests: an impact setup from its parameters, and the seven worked
+// examples of DESIGN.md (an independent exact solution, printed to 6 digits).
 #pragma once
+#include "collision/impact.hpp"
 #include "contact/lsd_parameters.hpp"
 
 namespace stickslip::collision::testing_data {
+
+inline ImpactSetup make_setup(double kappa, double mu, double e_n, double angle,
+                              contact::ContactKind kind = contact::ContactKind::pair,
+                              contact::EndRule rule = contact::EndRule::overlap) {
+  ImpactSetup s;
+  s.law.kappa = kappa;
+  s.law.mu = mu;
+  s.law.e_n = e_n;
+  s.law.end_rule = rule;
+  s.contact = kind;
+  s.angle_deg = angle;
+  return s;
+}
 
 struct Worked {
   double kappa, mu, e_n, angle;
