@@ -76,7 +76,7 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
     bed = Bed(scene);
   }
   const std::string out = !o.out_dir.empty() ? o.out_dir : (!o.restart_dir.empty() ? o.restart_dir : "bed_out");
-  RunInfo info{inv.command_line, kVersion, 0.0, 0.0, restarted};
+  RunInfo info{inv.command_line, kVersion, 0.0, restarted};
   if (!o.export_lammps.empty()) {
     export_lammps(o.export_lammps, bed, info);
     std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps.c_str(), o.export_lammps.c_str());
@@ -85,12 +85,11 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
 
   ProgressBar bar;
   const auto t0 = std::chrono::steady_clock::now();
-  const double steps0 = bed.particle_steps();
+
   const bool completed = bed.run([&](const Bed& b) { write_checkpoint(out, b); },
                                  o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar),
                                  o.stop_at);
   info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  info.particle_steps = bed.particle_steps() - steps0;
   if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
   write_checkpoint(out, bed);
   if (!completed) {
@@ -100,9 +99,9 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
   }
   write_outputs(out, bed, info);
   if (!o.no_plots) write_plots(out);
-  const double pss = info.wall_seconds > 0 ? info.particle_steps / info.wall_seconds : 0.0;
-  std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g particle-steps/s)\n",
-               out.c_str(), pss);
+  const double rate = info.wall_seconds > 0 ? bed.work() / info.wall_seconds : 0.0;
+  std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g %s/s)\n", out.c_str(),
+               rate, std::string(bed.engine().work_unit()).c_str());
   return 0;
 }
 

@@ -1,6 +1,7 @@
 # bulk/ — the vibrofluidized-bed DEM of the reference paper (issue 4): scene, neighbour search,
 # the time step over contact::LsdLaw, sampling, per-contact records, checkpoints, outputs.
-add_library(stickslip_bulk scene.cpp neighbor.cpp contacts.cpp sampler.cpp bed.cpp checkpoint.cpp output.cpp
+add_library(stickslip_bulk scene.cpp particles.cpp neighbor.cpp contacts.cpp contact_log.cpp sampler.cpp bed.cpp
+            soft_engine.cpp engines.cpp checkpoint.cpp output.cpp
             lammps_export.cpp)
 target_link_libraries(stickslip_bulk PUBLIC stickslip_collision stickslip_contact stickslip_common
                       nlohmann_json::nlohmann_json)

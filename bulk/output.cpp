@@ -72,17 +72,13 @@ std::string stage_dt_text(const Scene& s) {
   return o.str();
 }
 
-constexpr const char* kIntegrator =
-    "velocity Verlet with rotation, LAMMPS fix nve/sphere order (half-kick, drift, forces with the "
-    "tangential history advanced at half-step velocities, half-kick)";
-
 std::string metadata(const Bed& bed, const RunInfo& info) {
   const Scene& s = bed.scene();
   std::ostringstream o;
   o.precision(10);
   o << "# code_version: " << info.version << '\n'
     << "# command: " << info.command_line << '\n'
-    << "# integrator: " << kIntegrator << '\n'
+    << "# engine: " << bed.engine().name() << ", integrator: " << bed.engine().integrator() << '\n'
     << "# t_c: " << s.contact_time() << " (" << contact::to_string(s.tc_contact) << " contact, "
     << contact::to_string(s.law.end_rule) << " end rule)\n"
     << "# dt: " << stage_dt_text(s) << '\n'
@@ -204,11 +200,11 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   j["t_c"] = s.contact_time();
   j["simulated_time"] = bed.clock().time;
   j["steps"] = bed.clock().total_steps;
-  j["neighbor_builds"] = bed.neighbor_builds();
   j["wall_seconds"] = info.wall_seconds;
-  j["particle_steps_per_second"] = info.wall_seconds > 0 ? info.particle_steps / info.wall_seconds : 0.0;
+  bed.engine().summarize(j, info.wall_seconds);
   j["restarted"] = info.restarted;
-  j["integrator"] = kIntegrator;
+  j["engine"] = bed.engine().name();
+  j["integrator"] = bed.engine().integrator();
   json dts = json::array();
   for (const auto& stg : s.stages)
     dts.push_back({{"stage", stg.name}, {"dt", s.dt(stg)}, {"steps_per_tc", stg.steps_per_tc}, {"duration", stg.duration},

@@ -12,7 +12,6 @@ struct RunInfo {
   std::string command_line;
   std::string version;
   double wall_seconds = 0.0;
-  double particle_steps = 0.0;  // in this process
   bool restarted = false;
 };
 

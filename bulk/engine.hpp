@@ -1,0 +1,70 @@
+#pragma once
+// The seam between the bed's run and its dynamics. A run (bulk::Bed) owns the scene, the clock of
+// the stage plan, the sampler and the contact log; an Engine owns the dynamics and moves the
+// particles from one instant of the plan to the next. Two engines: the soft-sphere DEM
+// (soft_engine.hpp) and the event-driven hard-sphere engine fed by the collision map
+// (event_engine.hpp).
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "bulk/checkpoint_io.hpp"
+#include "bulk/contact_log.hpp"
+#include "bulk/particles.hpp"
+#include "bulk/scene.hpp"
+
+namespace stickslip::bulk {
+
+// Where the run is in its stage plan. Within a stage, time advances in whole quanta of the
+// engine's grid (StageGrid), so that sampling and checkpoint instants fall on the same times in an
+// uninterrupted and in a restarted run.
+struct RunClock {
+  int stage = 0;
+  long step_in_stage = 0;       // quanta done in this stage
+  double stage_start_time = 0.0;
+  double time = 0.0;            // stage_start_time + step_in_stage · quantum
+  long total_steps = 0;         // quanta done in the whole run
+  double next_checkpoint = 0.0; // simulated time of the next checkpoint (∞ when none)
+};
+
+// The time grid of one stage: it lasts `quanta` quanta of `quantum`, samples every
+// `sample_every` quanta, and is advanced at most `max_chunk` quanta per call.
+struct StageGrid {
+  double quantum = 0.0;
+  long quanta = 0;
+  long sample_every = 1;
+  long max_chunk = 1;
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual std::string_view name() const = 0;   // the scene's `engine` value
+  virtual std::string integrator() const = 0;  // how the dynamics is integrated, for every output
+  virtual StageGrid grid(int stage) const = 0;
+  // Advances `quanta` quanta of stage clock.stage (clock.time, step_in_stage, total_steps move on);
+  // in a sampling stage the contacts that end go to `log`.
+  virtual void advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) = 0;
+  // The stage is over: contacts in progress are not recorded across a change of stage.
+  virtual void end_stage() = 0;
+  // The state at clock.time.
+  virtual const Particles& particles(const RunClock& clock) const = 0;
+  // Kinetic + rotational + gravitational (+ elastic, for soft contacts) energy at clock.time.
+  virtual double total_energy(const RunClock& clock) const = 0;
+  // The engine's own state, for checkpoints (the run writes the clock, log and sampler).
+  virtual void write_state(checkpoint_io::Writer& w) const = 0;
+  virtual void read_state(checkpoint_io::Reader& r) = 0;
+  // Engine-specific keys of summary.json (counts of steps, events, ...).
+  virtual void summarize(nlohmann::json& summary, double wall_seconds) const = 0;
+  // Work done in this process (particle-steps, events), for the rate printed at the end.
+  virtual double work() const = 0;
+  virtual std::string_view work_unit() const = 0;
+};
+
+// The engine the scene names (scene.engine), starting from `initial`; with `initial` == nullptr
+// an empty engine to be filled by read_state.
+std::unique_ptr<Engine> make_engine(const Scene& scene, const Particles* initial);
+
+}  // namespace stickslip::bulk

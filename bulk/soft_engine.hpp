@@ -1,0 +1,70 @@
+#pragma once
+// The soft-sphere DEM of the bed (bulk/README.md): LSD pair and wall contacts through the one
+// evaluator contact::LsdLaw::evaluate, fixed-step velocity Verlet with rotation in the order of
+// LAMMPS fix nve/sphere + pair gran/hooke/history (half-kick, drift, forces with the history
+// update at the half-step velocities, half-kick).
+#include <cstdint>
+#include <vector>
+
+#include "bulk/contacts.hpp"
+#include "bulk/engine.hpp"
+#include "bulk/neighbor.hpp"
+#include "contact/lsd_law.hpp"
+
+namespace stickslip::bulk {
+
+class SoftEngine final : public Engine {
+ public:
+  // Starts from `initial`; with nullptr, an empty engine to be filled by read_state.
+  SoftEngine(const Scene& scene, const Particles* initial);
+  SoftEngine(const SoftEngine&) = delete;  // x_, v_, w_ refer into state_
+  SoftEngine& operator=(const SoftEngine&) = delete;
+
+  std::string_view name() const override { return "soft"; }
+  std::string integrator() const override;
+  StageGrid grid(int stage) const override;
+  void advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) override;
+  void end_stage() override;
+  const Particles& particles(const RunClock&) const override { return state_; }
+  double total_energy(const RunClock& clock) const override;
+  void write_state(checkpoint_io::Writer& w) const override;
+  void read_state(checkpoint_io::Reader& r) override;
+  void summarize(nlohmann::json& summary, double wall_seconds) const override;
+  double work() const override { return particle_steps_; }
+  std::string_view work_unit() const override { return "particle-steps"; }
+
+  long neighbor_builds() const { return builds_; }
+
+ private:
+  template <class Law, bool Sampling>
+  void advance_steps(long steps, RunClock& clock, ContactLog& log);
+  void rebuild_neighbors();
+  int open_contact(int i, int j, const Vec3& normal, const collision::BodyState& pre, const Vec3& slip, double t_start);
+  void close_contact(int id, const collision::BodyState& post, double t_end, ContactLog& log);
+  void mark_overlapping_contacts();
+
+  Scene scene_;
+  contact::ContactCoefficients pair_c_, wall_c_;
+  int n_ = 0;
+  Particles state_;
+  std::vector<Vec3>& x_ = state_.position;
+  std::vector<Vec3>& v_ = state_.velocity;
+  std::vector<Vec3>& w_ = state_.spin;
+  std::vector<Vec3> f_, torque_;
+  std::vector<Vec3> x_build_;
+  NeighborSearch search_;
+  PairList pairs_, scratch_;
+  std::vector<int> wall_candidates_;
+  bool top_wall_active_ = false;
+  std::vector<Vec3> wall_history_, top_history_;
+  std::vector<std::uint8_t> wall_touch_, top_touch_;
+  std::vector<int> wall_record_, top_record_;
+  std::vector<ActiveContact> active_;
+  std::vector<int> free_active_;
+  std::vector<int> active_list_;  // indices in use
+  std::vector<int> opened_;       // contacts begun in the current step; empty between steps
+  long builds_ = 0;
+  double particle_steps_ = 0.0;
+};
+
+}  // namespace stickslip::bulk
