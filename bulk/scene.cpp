@@ -55,6 +55,8 @@ Scene default_scene() {
 }
 
 std::string_view to_string(WallMotion m) { return m == WallMotion::sine ? "sine" : "wiggle"; }
+std::string_view to_string(EngineKind e) { return e == EngineKind::soft ? "soft" : "event"; }
+std::string_view to_string(EventMap m) { return m == EventMap::reference ? "reference" : "verlet"; }
 
 namespace {
 
@@ -114,6 +116,10 @@ json to_json(const Scene& s) {
           {"gravity", s.gravity},
           {"law", law},
           {"tc_contact", std::string(contact::to_string(s.tc_contact))},
+          {"engine", std::string(to_string(s.engine))},
+          {"event_map", std::string(to_string(s.event_map))},
+          {"event_map_steps_per_tc", s.event_map_steps_per_tc},
+          {"event_table", s.event_table},
           {"stages", stages},
           {"sample_interval", s.sample_interval},
           {"bin_width", s.bin_width},
@@ -172,6 +178,26 @@ Scene scene_from_json(const json& j) {
     read(j, "tc_contact", text);
     s.tc_contact = contact::contact_kind_from_string(text);
   }
+  if (j.contains("engine")) {
+    read(j, "engine", text);
+    if (text == "soft")
+      s.engine = EngineKind::soft;
+    else if (text == "event")
+      s.engine = EngineKind::event;
+    else
+      throw ParameterError("engine", text, "soft | event");
+  }
+  if (j.contains("event_map")) {
+    read(j, "event_map", text);
+    if (text == "reference")
+      s.event_map = EventMap::reference;
+    else if (text == "verlet")
+      s.event_map = EventMap::verlet;
+    else
+      throw ParameterError("event_map", text, "reference | verlet");
+  }
+  read(j, "event_map_steps_per_tc", s.event_map_steps_per_tc);
+  read(j, "event_table", s.event_table);
   if (j.contains("stages")) {
     const json& st = j.at("stages");
     if (!st.is_array() || st.empty()) throw ParameterError("stages", st.dump(), "a non-empty array of stages");
@@ -290,6 +316,8 @@ void validate(const Scene& s) {
     require(prefix + "duration", st.duration, st.duration >= 0 && st.duration <= 1e7, "[0, 1e7]");
     require(prefix + "steps_per_tc", st.steps_per_tc, st.steps_per_tc >= 5 && st.steps_per_tc <= 1e5, "[5, 1e5]");
   }
+  require("event_map_steps_per_tc", s.event_map_steps_per_tc,
+          s.event_map_steps_per_tc >= 5 && s.event_map_steps_per_tc <= 1e5, "[5, 1e5]");
   require("sample_interval", s.sample_interval, s.sample_interval > 0, "> 0");
   require("bin_width", s.bin_width, s.bin_width >= 0.01 && s.bin_width <= 100, "[0.01, 100] d");
   require("blocks", s.blocks, s.blocks >= 2 && s.blocks <= 1000, "[2, 1000]");

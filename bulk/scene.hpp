@@ -12,6 +12,12 @@
 
 namespace stickslip::bulk {
 
+// The engine of the dynamics: the soft-sphere DEM or the event-driven hard-sphere engine that
+// applies each collision through the collision map of the scene's law.
+enum class EngineKind { soft, event };
+// Which impact solver makes the event engine's collision map.
+enum class EventMap { reference, verlet };
+
 // Motion of the bottom wall: z_w(t) = A sin 2πft (paper) or LAMMPS's wiggle A(1 − cos 2πft).
 enum class WallMotion { sine, wiggle };
 
@@ -37,6 +43,12 @@ struct Scene {
   contact::LsdParameters law;
   double gamma_n_wall = -1.0;  // gamma_per_unit_mass only: the wall's γ_n (< 0: the pair's)
   contact::ContactKind tc_contact = contact::ContactKind::pair;  // whose t_c sets dt
+
+  // Engine.
+  EngineKind engine = EngineKind::soft;
+  EventMap event_map = EventMap::reference;  // event engine: exact map, or phase-averaged verlet ...
+  double event_map_steps_per_tc = 100.0;     // ... at dt = t_c/N (t_c of tc_contact: the DEM's own step)
+  std::string event_table;                   // a table CSV to read the map from; empty: built at start
 
   std::vector<Stage> stages;   // the stage plan; default: equilibrate at t_c/10, sample at t_c/100
 
@@ -75,6 +87,8 @@ struct Scene {
 Scene default_scene();
 
 std::string_view to_string(WallMotion m);
+std::string_view to_string(EngineKind e);
+std::string_view to_string(EventMap m);
 
 nlohmann::json to_json(const Scene& s);
 // Strict: an unknown key or a wrong type is a ParameterError naming it.
