@@ -14,6 +14,7 @@
 #include "bulk/contact_log.hpp"
 #include "bulk/particles.hpp"
 #include "bulk/scene.hpp"
+#include "collision/impact.hpp"
 
 namespace stickslip::bulk {
 
@@ -43,6 +44,10 @@ class Engine {
   virtual ~Engine() = default;
   virtual std::string_view name() const = 0;   // the scene's `engine` value
   virtual std::string integrator() const = 0;  // how the dynamics is integrated, for every output
+  virtual std::string time_step_text() const = 0;  // the time step of every stage, for every output
+  // The impact solver whose binary collisions this engine's contacts reproduce (beta_table.csv):
+  // velocity Verlet at the sampling stage's dt for the soft DEM, the collision map's for the event engine.
+  virtual collision::IntegratorSettings map_integrator() const = 0;
   virtual StageGrid grid(int stage) const = 0;
   // Advances `quanta` quanta of stage clock.stage (clock.time, step_in_stage, total_steps move on);
   // in a sampling stage the contacts that end go to `log`.

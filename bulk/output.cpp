@@ -61,17 +61,6 @@ std::string read_file(const std::string& path) {
 
 namespace {
 
-std::string stage_dt_text(const Scene& s) {
-  std::ostringstream o;
-  o.precision(10);
-  for (std::size_t i = 0; i < s.stages.size(); ++i) {
-    if (i) o << "; ";
-    o << s.stages[i].name << ": dt = t_c/" << s.stages[i].steps_per_tc << " = " << s.dt(s.stages[i]) << " for "
-      << s.stages[i].duration << (s.stages[i].sample ? " (sampled)" : "");
-  }
-  return o.str();
-}
-
 std::string metadata(const Bed& bed, const RunInfo& info) {
   const Scene& s = bed.scene();
   std::ostringstream o;
@@ -81,7 +70,7 @@ std::string metadata(const Bed& bed, const RunInfo& info) {
     << "# engine: " << bed.engine().name() << ", integrator: " << bed.engine().integrator() << '\n'
     << "# t_c: " << s.contact_time() << " (" << contact::to_string(s.tc_contact) << " contact, "
     << contact::to_string(s.law.end_rule) << " end rule)\n"
-    << "# dt: " << stage_dt_text(s) << '\n'
+    << "# dt: " << bed.engine().time_step_text() << '\n'
     << "# N: " << s.particle_count() << '\n'
     << "# U_0: " << s.base_velocity() << " (2 pi A f)\n"
     << "# normalisation: v/U_0, Omega = d omega/(2 U_0), T_i = 1/2 <(v_i - <v_i>)^2>, "
@@ -221,17 +210,18 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
       "contact quartiles are over recorded binary pair contacts; energies in m U_0^2"};
   (void)safe;
 
-  // beta_table.csv: the impact solver's β at the same integrator and dt (velocity Verlet at the
-  // last sampling stage's t_c/N, averaged over 16 touch phases), pair and wall, for the plot of
-  // the bed's β against the table (and BedValidation.BinaryPairBetaMatchesTheImpactSolver).
+  // beta_table.csv: β of the impact solver whose collisions the engine's contacts reproduce
+  // (Engine::map_integrator: velocity Verlet at the sampling stage's dt for the soft DEM, averaged
+  // over 16 touch phases; the collision map's solver for the event engine), pair and wall, for the
+  // plot of the bed's β against it (and BedValidation.BinaryPairBetaMatchesTheImpactSolver).
   std::ostringstream bt;
   {
-    double steps_per_tc = s.stages.back().steps_per_tc;
-    for (const auto& stg : s.stages)
-      if (stg.sample) steps_per_tc = stg.steps_per_tc;
-    bt << meta << "# impact solver: velocity Verlet, dt = t_c/" << steps_per_tc
-       << ", beta averaged over 16 touch phases (phase = (k + 0.5)/16)\n"
-       << "angle_deg,beta_pair,beta_pair_spread,beta_wall,beta_wall_spread\n";
+    collision::IntegratorSettings is = bed.engine().map_integrator();
+    const bool verlet = is.integrator == collision::Integrator::verlet;
+    const int phases = verlet ? 16 : 1;
+    bt << meta << "# impact solver: " << collision::to_string(is.integrator);
+    if (verlet) bt << ", dt = t_c/" << is.steps_per_tc << ", beta averaged over 16 touch phases (phase = (k + 0.5)/16)";
+    bt << "\nangle_deg,beta_pair,beta_pair_spread,beta_wall,beta_wall_spread\n";
     for (double angle = 1.0; angle < 90.0; angle += 2.0) {
       bt << angle;
       for (auto kind : {contact::ContactKind::pair, contact::ContactKind::wall}) {
@@ -239,18 +229,15 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
         setup.law = s.law;
         setup.contact = kind;
         setup.angle_deg = angle;
-        collision::IntegratorSettings is;
-        is.integrator = collision::Integrator::verlet;
-        is.steps_per_tc = steps_per_tc;
         double sum = 0, lo = 1e9, hi = -1e9;
-        for (int k = 0; k < 16; ++k) {
-          is.phase = (k + 0.5) / 16.0;
+        for (int k = 0; k < phases; ++k) {
+          is.phase = (k + 0.5) / phases;
           const double b = collision::solve_impact(setup, is).beta;
           sum += b;
           lo = std::min(lo, b);
           hi = std::max(hi, b);
         }
-        bt << ',' << sum / 16.0 << ',' << hi - lo;
+        bt << ',' << sum / phases << ',' << hi - lo;
       }
       bt << '\n';
     }

@@ -414,6 +414,27 @@ std::string SoftEngine::integrator() const {
          "tangential history advanced at half-step velocities, half-kick)";
 }
 
+std::string SoftEngine::time_step_text() const {
+  std::ostringstream o;
+  o.precision(10);
+  for (std::size_t i = 0; i < scene_.stages.size(); ++i) {
+    const Stage& st = scene_.stages[i];
+    if (i) o << "; ";
+    o << st.name << ": dt = t_c/" << st.steps_per_tc << " = " << scene_.dt(st) << " for " << st.duration
+      << (st.sample ? " (sampled)" : "");
+  }
+  return o.str();
+}
+
+collision::IntegratorSettings SoftEngine::map_integrator() const {
+  collision::IntegratorSettings is;
+  is.integrator = collision::Integrator::verlet;
+  is.steps_per_tc = scene_.stages.back().steps_per_tc;
+  for (const auto& st : scene_.stages)
+    if (st.sample) is.steps_per_tc = st.steps_per_tc;
+  return is;
+}
+
 void SoftEngine::summarize(nlohmann::json& j, double wall_seconds) const {
   j["neighbor_builds"] = builds_;
   j["particle_steps_per_second"] = wall_seconds > 0 ? particle_steps_ / wall_seconds : 0.0;
