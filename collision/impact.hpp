@@ -89,9 +89,9 @@ BodyState initial_state(const ImpactSetup& s);
 
 ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& settings);
 
-// Closed forms of DESIGN.md, for tests and for the tables' annotations.
+// Closed forms of docs/model.md#closed-forms, for tests and for the tables' annotations.
 double walton_beta(double mu, double e_n, double angle_deg);      // −1 + (7/2) μ (1 + e_n) cot γ
-double sticking_beta(double kappa, double e_n);                   // −cos(√((7κ/2)(π² + ln² e_n)))
+double sticking_beta(double kappa, double e_n);                   // −cos(ω_t t_c): e_n = 1 only (no reset at t*)
 
 // Regime from the phase log over the repulsive part of the contact (README "Regimes"):
 //   gross_sliding: after the initial loading of the tangential spring (at most 10% of the

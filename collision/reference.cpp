@@ -4,7 +4,7 @@
 // F_n = m_eff(ω_0² δ + 2ζω_0 δ̇), which turns attractive at t* (force_rule_phase/ω_d). Under the
 // overlap rule the contact runs on to δ = 0 at π/ω_d with |F_n| capping friction; under the force
 // rule it ends at t*. The slip is one-dimensional along k̂ (the pre-collision slip direction), with
-// tangential mass m_t = m_eff Î/(1+Î) (DESIGN.md): m_t ṡ = F_t.
+// tangential mass m_t = m_eff Î/(1+Î) (docs/model.md#tangential-effective-mass-and-frequency): m_t ṡ = F_t.
 //   stick: ξ̇ = s, F_t = −k_t ξ − c_t s       (damped oscillator at ω_t = √(k_t/m_t), closed form)
 //   slide: F_t = σ μ|F_n(t)|                   (s from the normal impulse: ∫F_n = m_eff Δv_n)
 // Events, found by sampling each smooth piece and bisecting to machine precision:
@@ -170,7 +170,7 @@ void integrate_reference(ImpactResult& r) {
       double t = seg.t0;
       auto cap = [&](double tt) { return tg.mu * seg.q * nm.force(tt); };  // μ|F_n| on this segment
       auto cap_rate = [&](double tt) { return tg.mu * seg.q * nm.force_rate(tt); };
-      // Decide the phase at t from the state (DESIGN: LAMMPS cap semantics in continuous time).
+      // Decide the phase at t from the state (LAMMPS cap semantics in continuous time: docs/model.md).
       auto decide = [&](TState& s, double tt, double& sigma) {
         const double ft = trial(s), cp = cap(tt);
         const double scale = std::max({std::abs(ft), std::abs(cp), 1e-300});

@@ -2,7 +2,7 @@
 // The linear spring–dashpot contact law: the one evaluator that the impact solver and the
 // bed's pair loop both call. It knows nothing of neighbour search or time integration.
 //
-// Conventions (DESIGN.md):
+// Conventions (docs/model.md#sign-conventions, docs/model.md#the-lsd-law):
 //   n̂ points from the centre of i to the centre of j (for a wall: from the particle to the wall);
 //   overlap δ = R_i + R_j − |r_ij| (wall: R_i − distance to the wall plane);
 //   v_ij = v_i − v_j (wall: v_i − v_wall); normal approach rate v_n = v_ij·n̂;

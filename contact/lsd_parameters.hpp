@@ -1,13 +1,13 @@
 #pragma once
 // Parameters of the linear spring–dashpot (LSD) law and the per-contact coefficients
-// derived from them (DESIGN.md "LSD law"). Equal solid spheres, I = m d²/10.
+// derived from them (docs/model.md#the-lsd-law). Equal solid spheres, I = m d²/10.
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
 namespace stickslip::contact {
 
-// When a contact ends (DESIGN.md "Contact-end rule").
+// When a contact ends (docs/model.md#contact-end-rules).
 enum class EndRule {
   overlap,  // ends when the overlap returns to zero; F_n may turn attractive, |F_n| caps friction
   force,    // F_n clamped ≥ 0; ends when the repulsive force would vanish (raises e_n slightly)
@@ -71,7 +71,7 @@ inline constexpr double kInertiaFactor = 0.4;
 
 ContactCoefficients coefficients(const LsdParameters& p, ContactKind kind);
 
-// Derived time scales and restitution of one contact kind (closed forms, DESIGN.md).
+// Derived time scales and restitution of one contact kind (closed forms: docs/model.md#the-lsd-law).
 struct ContactTimescales {
   double omega_0 = 0.0;              // √(k_n/m_eff)
   double damping_ratio = 0.0;        // ζ = γ_n/(2ω_0)

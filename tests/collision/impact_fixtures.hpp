@@ -1,5 +1,5 @@
 // Shared by the collision tests: an impact setup from its parameters, and the seven worked
-// examples of DESIGN.md (an independent exact solution, printed to 6 digits).
+// examples of docs/model.md#worked-examples (an independent exact solution, printed to 6 digits).
 #pragma once
 #include "collision/impact.hpp"
 #include "contact/lsd_parameters.hpp"

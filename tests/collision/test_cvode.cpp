@@ -1,5 +1,5 @@
 // The CVODE integrators against the reference (the event-located closed form: the truth), the
-// worked examples of DESIGN.md, and fixed-step Verlet's convergence to the reference.
+// worked examples of docs/model.md#worked-examples, and fixed-step Verlet's convergence to the reference.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,7 +33,7 @@ std::string describe(const ImpactSetup& s) {
          std::string(contact::to_string(s.contact)) + " " + std::string(contact::to_string(s.law.end_rule));
 }
 
-// ---- worked examples of DESIGN.md (independent exact solution) -----------------------------------
+// ---- worked examples of docs/model.md#worked-examples (independent exact solution) ---------------
 
 using testing_data::kWorkedExamples;
 
@@ -278,7 +278,8 @@ PhaseAverage verlet_average(const ImpactSetup& s, double steps_per_tc, int phase
 }
 
 TEST(Verlet, ConvergesAtFirstOrderToReference) {
-  // κ ≠ 2/7: the contact ends in a slide that falls between steps (DESIGN.md), so the error is O(dt).
+  // κ ≠ 2/7: the contact ends in a slide that falls between steps (docs/model.md#fixed-step-integration),
+  // so the error is O(dt).
   struct Case {
     double kappa, mu, angle;
     int first_asymptotic;  // index into the N list of the first error in the asymptotic range

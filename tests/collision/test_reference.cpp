@@ -1,4 +1,4 @@
-// The reference impact solver against the closed forms of DESIGN.md and its worked examples.
+// The reference impact solver against the closed forms and worked examples of docs/model.md.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,7 +61,7 @@ TEST(Reference, FullStickingElasticMatchesClosedForm) {
 
 TEST(Reference, StickingWithDampingResetsTheSpringWhereTheNormalForceChangesSign) {
   // Overlap rule, e_n < 1, μ → ∞: |F_n| (the cap) passes through zero at t*, the history resets there
-  // and the spring restarts from ξ = 0: β = −cos(ω_t t*) cos(ω_t (t_c − t*)). DESIGN.md's
+  // and the spring restarts from ξ = 0: β = −cos(ω_t t*) cos(ω_t (t_c − t*)). The textbook
   // −cos(ω_t t_c) ignores that reset (−0.370 against −0.319 for κ = 3/4, e_n = 0.95).
   for (double kappa : {2.0 / 7, 0.75}) {
     const double e = 0.95;

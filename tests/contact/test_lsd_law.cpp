@@ -1,5 +1,5 @@
 // The one LSD contact evaluator (contact/lsd_law.hpp), tested on its own: integrated with small
-// local integrators against the closed forms of DESIGN.md, and probed with random states for the
+// local integrators against the closed forms of docs/model.md, and probed with random states for the
 // Coulomb cap, the balance laws and the symmetries every contact law must have.
 #include <gtest/gtest.h>
 
@@ -221,7 +221,7 @@ TEST(FrictionlessImpact, ForceRuleGivesShiftedRestitutionAndEarlierEnd) {
     check_frictionless_impact<EndRule::force>(ContactKind::pair, e, {});
     check_frictionless_impact<EndRule::force>(ContactKind::wall, e, {-0.5, 0.0, 1.1});
   }
-  // DESIGN.md: nominal 0.85 → 0.854558 (worked example).
+  // docs/model.md#contact-end-rules: nominal 0.85 → 0.854558 (worked example).
   const LsdParameters p = law_parameters(0.75, 0.0, 0.85, EndRule::force);
   const auto r = integrate_impact<LsdLaw<false, false, EndRule::force>>(p, ContactKind::pair, 20000, 1.0, 0.0);
   EXPECT_NEAR(r.restitution, 0.854558, 5e-7);
@@ -321,7 +321,8 @@ TEST(FullStick, EvaluatorHistoryUpdateIsStormerVerlet) {
   EXPECT_GT(std::abs(measured / (2 * pi / omega_t) - 1.0), 1e-4);  // O(dt²) shift is resolved
 }
 
-// DESIGN.md "Full sticking": β = −cos(ω_t t_c) = −cos(√((7κ/2)(π² + ln² e_n))) (overlap rule).
+// The uncapped spring: β = −cos(ω_t t_c) = −cos(√((7κ/2)(π² + ln² e_n))) (overlap rule). At μ = 1e12 no
+// step falls where the cap binds around t*, so the history is never reset (docs/model.md#full-sticking).
 TEST(FullStick, ImpactRestitutionBetaClosedForm) {
   for (ContactKind kind : {ContactKind::pair, ContactKind::wall}) {
     for (auto [kappa, e] : {std::pair{2.0 / 7.0, 0.95}, {0.75, 0.95}, {0.75, 0.6}, {1.0, 1.0}}) {
@@ -333,7 +334,7 @@ TEST(FullStick, ImpactRestitutionBetaClosedForm) {
       EXPECT_NEAR(r.beta, -std::cos(std::sqrt(3.5 * kappa * (pi * pi + l * l))), 2e-11);
     }
   }
-  // The values quoted in DESIGN.md.
+  // The textbook values of docs/model.md#full-sticking.
   const auto beta = [](double kappa) {
     const LsdParameters p = law_parameters(kappa, 1e12, 0.95, EndRule::overlap);
     return integrate_impact<Sticky<EndRule::overlap>>(p, ContactKind::pair, 20000, 1.0, 0.5).beta;
@@ -541,7 +542,7 @@ TEST(BalanceLaws, AngularMomentumAboutAnyOriginIsConserved) {
   unequal.radius_i = 0.3;
   unequal.radius_j = 0.75;
   check_angular_momentum<Damped<EndRule::overlap>>(unequal, p, 24);
-  // Equal spheres: the same torque on both (DESIGN.md).
+  // Equal spheres: the same torque on both (docs/model.md#torques).
   Vec3 history{0, 1e-6, 0};
   const ContactState s{{1, 0, 0}, 1e-4, {0.1, 0.2, -0.3}, {0.5, 0, 1}, {0, -2, 0}};
   const ContactForce f = Damped<EndRule::overlap>::evaluate(coefficients(p, ContactKind::pair), s, history, 1e-5);
@@ -798,7 +799,7 @@ TEST(Composition, FrictionlessLawHasNoTorqueAndKeepsTheHistory) {
 
 // ---- wall contact and the sign of the slip -----------------------------------------------------
 
-// DESIGN.md: "a sphere rolling without slip on a wall has v_s = 0". Wall below the sphere
+// docs/model.md#sign-conventions: a sphere rolling without slip on a wall has v_s = 0. Wall below the sphere
 // (n̂ = −ẑ, from the particle to the wall), moving; the wall's velocity enters through v_ij.
 TEST(Wall, RollingWithoutSlipOnMovingWallHasNoSlip) {
   const LsdParameters p = law_parameters(0.75, 0.5, 0.9, EndRule::overlap, 0.5);

@@ -1,5 +1,5 @@
 // Calibration (e_n → γ_n), derived time scales and parameter validation of the LSD law
-// against the closed forms of DESIGN.md "LSD law".
+// against the closed forms of docs/model.md#the-lsd-law.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -161,7 +161,7 @@ TEST(Timescales, ForceRuleAgainstRootOfTheForce) {
 }
 
 TEST(Timescales, ForceRuleNominalRestitutionOfDesign) {
-  // DESIGN.md: nominal 0.85 → about 0.8545; worked example e_n out = 0.854558.
+  // docs/model.md#contact-end-rules: nominal 0.85 → 0.854558 (worked example).
   LsdParameters p;
   p.e_n = 0.85;
   for (ContactKind kind : {ContactKind::pair, ContactKind::wall})
