@@ -40,3 +40,12 @@ add_test(NAME table_cli_refuses_bad_friction_and_writes_nothing
 add_test(NAME impact_cli_refuses_verlet_above_stability_limit
          COMMAND sh -c "\"$0\" impact --integrator verlet --steps-per-tc 1.5 >\"$1.out\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'steps_per_tc' \"$1.err\" && test ! -s \"$1.out\""
                  $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/impact_unstable)
+
+# Every reference in the tree resolves inside it (docs/model.md, not files outside the repository).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs_references_resolve
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_references.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs_references_checker_finds_planted_errors
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_references.py --self-test)
+endif()
