@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "collision/integrators.hpp"
+#include "collision/outcome.hpp"
 
 namespace stickslip::collision {
 
@@ -125,58 +126,12 @@ Regime classify_regime(const ImpactResult& r) {
   return Regime::stick_slip;
 }
 
-namespace {
-struct Frame {
-  Vec3 n{1, 0, 0}, k{0, 1, 0};
-};
-
-Vec3 slip_velocity(const ImpactSetup& s, const BodyState& b) {
-  const Frame f;
-  const double R = 0.5 * s.law.diameter;
-  const bool pair = s.contact == ContactKind::pair;
-  const Vec3 v = b.v_i - b.v_j;
-  return v - dot(v, f.n) * f.n + cross(R * b.omega_i + (pair ? R : 0.0) * b.omega_j, f.n);
-}
-}  // namespace
-
 void measure_outcome(ImpactResult& r) {
-  const Frame f;
-  const ImpactSetup& s = r.setup;
-  const bool pair = s.contact == ContactKind::pair;
-  const double m = s.law.mass, R = 0.5 * s.law.diameter;
-  const double inertia = contact::kInertiaFactor * m * R * R;  // I = m d²/10
-  const Vec3 vs0 = slip_velocity(s, r.pre), vs1 = slip_velocity(s, r.post);
-  const double vn0 = dot(r.pre.v_i - r.pre.v_j, f.n), vn1 = dot(r.post.v_i - r.post.v_j, f.n);
-  r.e_n = -vn1 / vn0;
-  const double slip = norm(vs0);
-  r.beta = slip > 0 ? -dot(vs1, vs0) / (slip * slip) : -1.0;  // γ = 0: no slip, β undefined → smooth
-
-  auto kinetic = [&](const BodyState& b, double& tr, double& rot) {
-    tr = 0.5 * m * norm2(b.v_i) + (pair ? 0.5 * m * norm2(b.v_j) : 0.0);
-    rot = 0.5 * inertia * norm2(b.omega_i) + (pair ? 0.5 * inertia * norm2(b.omega_j) : 0.0);
-  };
-  double tr0, rot0, tr1, rot1;
-  kinetic(r.pre, tr0, rot0);
-  kinetic(r.post, tr1, rot1);
-  const double unit = m * s.speed * s.speed;  // energies in units of m|G|²
-  EnergyTerms& e = r.energy;
-  e.delta_translational = (tr1 - tr0) / unit;
-  e.delta_rotational = (rot1 - rot0) / unit;
-  e.delta_total = e.delta_translational + e.delta_rotational;
-  // Eqs. (1)–(3), normalised: g = v_s/|G| (= n̂ × G up to a rotation by 90° about n̂, same norm),
-  // Ω_ij = R(ω_i + ω_j)/|G|. E_exch = η₂ |Ω_ij · (n̂ × g)|, η₂ = ½(1+β) Î/(1+Î) for a pair. A wall
-  // has infinite mass: the reduced mass is m instead of m/2, the tangential impulse and so η₂ are
-  // doubled, and eq. (3) has ½ where the pair has ¼.
-  const double I_hat = contact::kInertiaFactor;
-  const double reduced = pair ? 0.5 : 1.0;  // reduced mass over m
-  const double eta2 = reduced * (1.0 + r.beta) * I_hat / (1.0 + I_hat);
-  const Vec3 g = vs0 / s.speed;
-  const Vec3 Omega = (R / s.speed) * (r.pre.omega_i + (pair ? r.pre.omega_j : Vec3{}));
-  e.exchange = eta2 * std::abs(dot(Omega, cross(f.n, g)));
-  e.theta = e.delta_total != 0.0 ? e.exchange / std::abs(e.delta_total) : 0.0;
-  const double gn = vn0 / s.speed;
-  e.delta_total_formula = -0.5 * reduced * (1 - r.e_n * r.e_n) * gn * gn -
-                          I_hat / (1 + I_hat) * 0.5 * reduced * (1 - r.beta * r.beta) * norm2(g);
+  // The solver's frame: n̂ = +x.
+  const Outcome o = measure(r.pre, r.post, Vec3{1, 0, 0}, r.setup.contact, r.setup.law.mass, r.setup.law.diameter);
+  r.e_n = o.e_n;
+  r.beta = o.beta;
+  r.energy = o.energy;
 }
 
 ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& settings) {

@@ -52,7 +52,7 @@ struct EnergyTerms {
   double delta_total = 0.0;          // ΔE (post − pre, ≤ 0)
   double exchange = 0.0;             // E_exch = η₂ |Ω_ij · (n̂ × G)|, zero without pre-collision spin
   double theta = 0.0;                // Θ = E_exch / |ΔE|  (0 when ΔE = 0)
-  double delta_total_formula = 0.0;  // eq. (3) from the pre-collision state, e_n and β (pair only)
+  double delta_total_formula = 0.0;  // eq. (3) from the pre-collision state, e_n and β (wall: reduced mass m)
 };
 
 // One stretch of contact time in which the Coulomb cap is active (sliding) or not (sticking).
@@ -106,7 +106,8 @@ Regime classify_regime(const ImpactResult& r);
 // Appends [t0, t1] with the given state to the phase log, merging with the last phase if equal.
 void log_phase(std::vector<ContactPhase>& phases, double t0, double t1, bool sliding);
 
-// Fills the energy terms and β / e_n from pre and post states (shared by all integrators).
+// Fills the energy terms and β / e_n from pre and post states (shared by all integrators): the
+// lab-frame collision::measure (outcome.hpp) at n̂ = +x, energies in units of m|G|² of r.pre.
 void measure_outcome(ImpactResult& r);
 
 }  // namespace stickslip::collision
