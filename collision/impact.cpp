@@ -39,6 +39,12 @@ std::string_view to_string(Regime r) {
   return "?";
 }
 
+Regime regime_from_string(std::string_view s) {
+  for (Regime r : {Regime::gross_sliding, Regime::stick_slip, Regime::sticking})
+    if (s == to_string(r)) return r;
+  throw ParameterError("regime", std::string(s), "gross_sliding | stick_slip | sticking");
+}
+
 void validate(const ImpactSetup& s) {
   contact::validate(s.law);
   if (!std::isfinite(s.angle_deg) || s.angle_deg < 0 || s.angle_deg >= 90)

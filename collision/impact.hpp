@@ -39,6 +39,7 @@ void validate(const IntegratorSettings& s);  // throws contact::ParameterError
 
 enum class Regime { gross_sliding, stick_slip, sticking };
 std::string_view to_string(Regime r);
+Regime regime_from_string(std::string_view s);  // throws contact::ParameterError
 
 // Kinematic state of the two bodies (j unused for a wall, which does not move in this frame).
 struct BodyState {

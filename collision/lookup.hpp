@@ -1,11 +1,13 @@
 #pragma once
-// Interpolating lookup β(γ), e_n(γ) over a β table (GSL Steffen interpolation: monotone between
-// nodes, no overshoot at the kinks of regime boundaries). The bed uses it to compare its contacts
-// with the table. Series are matched exactly on (κ, μ, e_n, end rule, contact); γ is interpolated.
+// A β table read from a CSV written by `stickslip table`: its series, matched exactly on
+// (κ, μ, e_n, end rule, contact), each an AngleSeries (angle_series.hpp: Steffen interpolation in γ,
+// the γ → 90° limit, regimes). Resolve a series once with series(key) and evaluate that; beta() and
+// e_n() search the series on every call and are meant for occasional use.
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "collision/angle_series.hpp"
 #include "contact/lsd_parameters.hpp"
 
 namespace stickslip::collision {
@@ -23,19 +25,18 @@ class BetaLookup {
     contact::EndRule end_rule = contact::EndRule::overlap;
     contact::ContactKind contact = contact::ContactKind::pair;
   };
-  // Interpolated at angle γ (degrees). Inside [first, last] node: Steffen; below the first node:
-  // linear extrapolation from the first two nodes (β is smooth as γ → 0); above the last: the last
-  // value. Throws contact::ParameterError when no series matches the key (naming the field).
+  // The series of this key; throws contact::ParameterError when none matches (naming the field).
+  const AngleSeries& series(const Key& key) const;
+  // series(key).beta(γ), series(key).e_n(γ), γ in degrees.
   double beta(const Key& key, double angle_deg) const;
   double e_n(const Key& key, double angle_deg) const;
   std::size_t series_count() const;
   const std::string& metadata() const;  // the table's '#' header lines
 
  private:
-  struct Series;
+  struct Entry;
   BetaLookup();
-  const Series& find(const Key& key) const;
-  std::vector<std::unique_ptr<Series>> series_;
+  std::vector<std::unique_ptr<Entry>> series_;
   std::string metadata_;
 };
 

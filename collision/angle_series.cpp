@@ -1,0 +1,152 @@
+#include "collision/angle_series.hpp"
+
+#include <gsl/gsl_interp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace stickslip::collision {
+
+namespace {
+constexpr double kGrazingDeg = 90.0;
+}  // namespace
+
+// Nodes (with the γ = 90° limit appended) and their GSL state.
+struct AngleSeries::Interpolant {
+  std::vector<double> angle, e_n, beta;
+  std::size_t given = 0;  // nodes before the appended limit
+  gsl_interp* e_interp = nullptr;
+  gsl_interp* beta_interp = nullptr;
+  gsl_interp_accel* accel = nullptr;
+
+  Interpolant(std::vector<double> a, std::vector<double> e, std::vector<double> b, std::size_t given_nodes)
+      : angle(std::move(a)), e_n(std::move(e)), beta(std::move(b)), given(given_nodes) {
+    const std::size_t n = angle.size();
+    if (n < 2) return;
+    const gsl_interp_type* type = n >= 3 ? gsl_interp_steffen : gsl_interp_linear;
+    e_interp = gsl_interp_alloc(type, n);
+    beta_interp = gsl_interp_alloc(type, n);
+    accel = gsl_interp_accel_alloc();
+    gsl_interp_init(e_interp, angle.data(), e_n.data(), n);
+    gsl_interp_init(beta_interp, angle.data(), beta.data(), n);
+  }
+  Interpolant(const Interpolant& o) : Interpolant(o.angle, o.e_n, o.beta, o.given) {}
+  Interpolant& operator=(const Interpolant&) = delete;
+  ~Interpolant() {
+    if (e_interp) gsl_interp_free(e_interp);
+    if (beta_interp) gsl_interp_free(beta_interp);
+    if (accel) gsl_interp_accel_free(accel);
+  }
+
+  // Below the first node: the straight line through the first two (β is smooth as γ → 0).
+  double extrapolate(const std::vector<double>& y, double a) const {
+    return y[0] + (a - angle[0]) * (y[1] - y[0]) / (angle[1] - angle[0]);
+  }
+  void eval(double a, double* e, double* b) const {
+    if (angle.size() == 1) {
+      if (e) *e = e_n[0];
+      if (b) *b = beta[0];
+    } else if (a < angle[0]) {
+      if (e) *e = extrapolate(e_n, a);
+      if (b) *b = extrapolate(beta, a);
+    } else {
+      if (e) *e = gsl_interp_eval(e_interp, angle.data(), e_n.data(), a, accel);
+      if (b) *b = gsl_interp_eval(beta_interp, angle.data(), beta.data(), a, accel);
+    }
+  }
+};
+
+AngleSeries::AngleSeries(std::vector<double> angle_deg, std::vector<double> e_n, std::vector<double> beta,
+                         std::vector<double> boundaries_deg, std::vector<Regime> regimes)
+    : boundaries_(std::move(boundaries_deg)), regimes_(std::move(regimes)) {
+  const std::size_t n = angle_deg.size();
+  auto fail = [](const std::string& what) { throw std::invalid_argument("angle series: " + what); };
+  if (n == 0) fail("no nodes");
+  if (e_n.size() != n || beta.size() != n) fail("e_n, beta and angle have different lengths");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(angle_deg[i] >= 0 && angle_deg[i] <= kGrazingDeg)) fail("angle outside [0, 90] degrees");
+    if (i > 0 && !(angle_deg[i] > angle_deg[i - 1])) fail("angles not increasing");
+    if (!std::isfinite(e_n[i]) || !std::isfinite(beta[i])) fail("non-finite e_n or beta");
+  }
+  if (regimes_.size() != boundaries_.size() + 1) fail("regimes must number one more than boundaries");
+  for (std::size_t i = 1; i < boundaries_.size(); ++i)
+    if (!(boundaries_[i] > boundaries_[i - 1])) fail("regime boundaries not increasing");
+  if (angle_deg.back() < kGrazingDeg) {
+    // The γ = 90° limit β = −1 is bridged linearly only from Walton's line or a smooth series.
+    if (regimes_.back() != Regime::gross_sliding && std::abs(beta.back() + 1.0) > 1e-12)
+      fail("the last node (" + std::to_string(angle_deg.back()) + " deg) is " + std::string(to_string(regimes_.back())) +
+           ", not gross sliding: extend the angles towards 90 degrees");
+    angle_deg.push_back(kGrazingDeg);
+    e_n.push_back(e_n.back());
+    beta.push_back(-1.0);
+  }
+  interp_ = std::make_unique<Interpolant>(std::move(angle_deg), std::move(e_n), std::move(beta), n);
+}
+
+AngleSeries AngleSeries::from_node_regimes(std::vector<double> angle_deg, std::vector<double> e_n,
+                                           std::vector<double> beta, const std::vector<Regime>& node_regimes) {
+  if (node_regimes.size() != angle_deg.size() || node_regimes.empty())
+    throw std::invalid_argument("angle series: one regime per node required");
+  std::vector<double> boundaries;
+  std::vector<Regime> regimes{node_regimes.front()};
+  for (std::size_t i = 1; i < node_regimes.size(); ++i)
+    if (node_regimes[i] != regimes.back()) {
+      boundaries.push_back(angle_deg[i]);
+      regimes.push_back(node_regimes[i]);
+    }
+  return AngleSeries(std::move(angle_deg), std::move(e_n), std::move(beta), std::move(boundaries), std::move(regimes));
+}
+
+AngleSeries::AngleSeries(const AngleSeries& o)
+    : interp_(std::make_unique<Interpolant>(*o.interp_)), boundaries_(o.boundaries_), regimes_(o.regimes_) {}
+AngleSeries& AngleSeries::operator=(const AngleSeries& o) {
+  if (this != &o) *this = AngleSeries(o);
+  return *this;
+}
+AngleSeries::AngleSeries(AngleSeries&&) noexcept = default;
+AngleSeries& AngleSeries::operator=(AngleSeries&&) noexcept = default;
+AngleSeries::~AngleSeries() = default;
+
+namespace {
+double clamp_angle(double a) { return std::clamp(a, 0.0, kGrazingDeg); }
+}  // namespace
+
+AngleSeries::Point AngleSeries::at(double angle_deg) const {
+  Point p;
+  if (std::isnan(angle_deg)) {
+    p.e_n = p.beta = std::numeric_limits<double>::quiet_NaN();
+    return p;
+  }
+  const double a = clamp_angle(angle_deg);
+  interp_->eval(a, &p.e_n, &p.beta);
+  p.regime = regime(a);
+  return p;
+}
+
+double AngleSeries::beta(double angle_deg) const {
+  if (std::isnan(angle_deg)) return angle_deg;
+  double b;
+  interp_->eval(clamp_angle(angle_deg), nullptr, &b);
+  return b;
+}
+
+double AngleSeries::e_n(double angle_deg) const {
+  if (std::isnan(angle_deg)) return angle_deg;
+  double e;
+  interp_->eval(clamp_angle(angle_deg), &e, nullptr);
+  return e;
+}
+
+Regime AngleSeries::regime(double angle_deg) const {
+  const auto above = std::upper_bound(boundaries_.begin(), boundaries_.end(), angle_deg);
+  return regimes_[static_cast<std::size_t>(above - boundaries_.begin())];
+}
+
+const std::vector<double>& AngleSeries::node_angles_deg() const { return interp_->angle; }
+const std::vector<double>& AngleSeries::node_e_n() const { return interp_->e_n; }
+const std::vector<double>& AngleSeries::node_beta() const { return interp_->beta; }
+
+}  // namespace stickslip::collision
