@@ -14,31 +14,49 @@ namespace {
 constexpr double kGrazingDeg = 90.0;
 }  // namespace
 
-// Nodes (with the γ = 90° limit appended) and their GSL state.
+// Nodes (with the γ = 90° limit appended) and their GSL state: one interpolant per piece between
+// regime boundaries that are nodes, so that no derivative estimate reaches across a kink of β(γ).
 struct AngleSeries::Interpolant {
+  struct Piece {
+    std::size_t first = 0, count = 0;  // nodes [first, first + count)
+    gsl_interp* e_interp = nullptr;
+    gsl_interp* beta_interp = nullptr;
+    gsl_interp_accel* accel = nullptr;  // per piece: it caches an index into the piece's nodes
+  };
   std::vector<double> angle, e_n, beta;
-  std::size_t given = 0;  // nodes before the appended limit
-  gsl_interp* e_interp = nullptr;
-  gsl_interp* beta_interp = nullptr;
-  gsl_interp_accel* accel = nullptr;
+  std::vector<std::size_t> splits;  // interior node indices where a piece ends and the next begins
+  std::vector<Piece> pieces;
+  std::vector<double> piece_start;  // angle of the first node of pieces 1, 2, …
 
-  Interpolant(std::vector<double> a, std::vector<double> e, std::vector<double> b, std::size_t given_nodes)
-      : angle(std::move(a)), e_n(std::move(e)), beta(std::move(b)), given(given_nodes) {
+  Interpolant(std::vector<double> a, std::vector<double> e, std::vector<double> b, std::vector<std::size_t> at)
+      : angle(std::move(a)), e_n(std::move(e)), beta(std::move(b)), splits(std::move(at)) {
     const std::size_t n = angle.size();
     if (n < 2) return;
-    const gsl_interp_type* type = n >= 3 ? gsl_interp_steffen : gsl_interp_linear;
-    e_interp = gsl_interp_alloc(type, n);
-    beta_interp = gsl_interp_alloc(type, n);
-    accel = gsl_interp_accel_alloc();
-    gsl_interp_init(e_interp, angle.data(), e_n.data(), n);
-    gsl_interp_init(beta_interp, angle.data(), beta.data(), n);
+    std::size_t first = 0;
+    for (std::size_t k = 0; k <= splits.size(); ++k) {
+      const std::size_t last = k < splits.size() ? splits[k] : n - 1;
+      Piece p;
+      p.first = first;
+      p.count = last - first + 1;
+      const gsl_interp_type* type = p.count >= 3 ? gsl_interp_steffen : gsl_interp_linear;
+      p.e_interp = gsl_interp_alloc(type, p.count);
+      p.beta_interp = gsl_interp_alloc(type, p.count);
+      p.accel = gsl_interp_accel_alloc();
+      gsl_interp_init(p.e_interp, angle.data() + first, e_n.data() + first, p.count);
+      gsl_interp_init(p.beta_interp, angle.data() + first, beta.data() + first, p.count);
+      pieces.push_back(p);
+      if (k > 0) piece_start.push_back(angle[first]);
+      first = last;
+    }
   }
-  Interpolant(const Interpolant& o) : Interpolant(o.angle, o.e_n, o.beta, o.given) {}
+  Interpolant(const Interpolant& o) : Interpolant(o.angle, o.e_n, o.beta, o.splits) {}
   Interpolant& operator=(const Interpolant&) = delete;
   ~Interpolant() {
-    if (e_interp) gsl_interp_free(e_interp);
-    if (beta_interp) gsl_interp_free(beta_interp);
-    if (accel) gsl_interp_accel_free(accel);
+    for (Piece& p : pieces) {
+      gsl_interp_free(p.e_interp);
+      gsl_interp_free(p.beta_interp);
+      gsl_interp_accel_free(p.accel);
+    }
   }
 
   // Below the first node: the straight line through the first two (β is smooth as γ → 0).
@@ -53,8 +71,11 @@ struct AngleSeries::Interpolant {
       if (e) *e = extrapolate(e_n, a);
       if (b) *b = extrapolate(beta, a);
     } else {
-      if (e) *e = gsl_interp_eval(e_interp, angle.data(), e_n.data(), a, accel);
-      if (b) *b = gsl_interp_eval(beta_interp, angle.data(), beta.data(), a, accel);
+      const Piece& p = pieces[static_cast<std::size_t>(std::upper_bound(piece_start.begin(), piece_start.end(), a) -
+                                                       piece_start.begin())];
+      const double* x = angle.data() + p.first;
+      if (e) *e = gsl_interp_eval(p.e_interp, x, e_n.data() + p.first, a, p.accel);
+      if (b) *b = gsl_interp_eval(p.beta_interp, x, beta.data() + p.first, a, p.accel);
     }
   }
 };
@@ -74,6 +95,14 @@ AngleSeries::AngleSeries(std::vector<double> angle_deg, std::vector<double> e_n,
   if (regimes_.size() != boundaries_.size() + 1) fail("regimes must number one more than boundaries");
   for (std::size_t i = 1; i < boundaries_.size(); ++i)
     if (!(boundaries_[i] > boundaries_[i - 1])) fail("regime boundaries not increasing");
+  // Pieces split at the boundaries that are nodes (compute_table makes every boundary a node).
+  std::vector<std::size_t> splits;
+  for (double b : boundaries_) {
+    const auto it = std::lower_bound(angle_deg.begin(), angle_deg.end(), b - 1e-9);
+    const auto i = static_cast<std::size_t>(it - angle_deg.begin());
+    if (it != angle_deg.end() && std::abs(*it - b) <= 1e-9 && i > 0 && (splits.empty() || splits.back() < i))
+      splits.push_back(i);
+  }
   if (angle_deg.back() < kGrazingDeg) {
     // The γ = 90° limit β = −1 is bridged linearly only from Walton's line or a smooth series.
     if (regimes_.back() != Regime::gross_sliding && std::abs(beta.back() + 1.0) > 1e-12)
@@ -83,7 +112,8 @@ AngleSeries::AngleSeries(std::vector<double> angle_deg, std::vector<double> e_n,
     e_n.push_back(e_n.back());
     beta.push_back(-1.0);
   }
-  interp_ = std::make_unique<Interpolant>(std::move(angle_deg), std::move(e_n), std::move(beta), n);
+  if (!splits.empty() && splits.back() == angle_deg.size() - 1) splits.pop_back();  // a boundary at the last node
+  interp_ = std::make_unique<Interpolant>(std::move(angle_deg), std::move(e_n), std::move(beta), std::move(splits));
 }
 
 AngleSeries AngleSeries::from_node_regimes(std::vector<double> angle_deg, std::vector<double> e_n,

@@ -3,8 +3,10 @@
 // angle γ ∈ [0°, 90°]: e_n(γ), β(γ) and the regime. The single interpolation code path of
 // BetaLookup (a CSV of many series) and CollisionMap (the two series of one scene).
 //
-// Interpolation: GSL Steffen (monotone between nodes, no overshoot at the kinks of regime
-// boundaries) with a GSL accelerator, linear with two nodes. Ends:
+// Interpolation: GSL Steffen (monotone between nodes, no overshoot) with a GSL accelerator, linear
+// with two nodes, separately on each piece between regime boundaries that are nodes: β(γ) is smooth
+// within a regime and has a kink at each boundary, which no derivative estimate then reaches across.
+// Ends:
 //   γ → 90°: the node β = −1 is appended (exact limit for any finite μ: the impulses vanish with
 //     v_n while v_s does not; the approach is Walton's line −1 + (7/2)μ(1+e_n) cot γ, linear in
 //     90° − γ), with the last node's e_n and regime. The last node must be gross sliding or smooth;

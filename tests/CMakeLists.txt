@@ -7,7 +7,7 @@ endfunction()
 
 stickslip_test(test_contact contact/test_lsd_parameters.cpp contact/test_lsd_law.cpp)
 stickslip_test(test_collision collision/test_reference.cpp collision/test_table.cpp
-               collision/test_extremes.cpp collision/test_outcome.cpp)
+               collision/test_extremes.cpp collision/test_outcome.cpp collision/test_collision_map.cpp)
 stickslip_test(test_cvode collision/test_cvode.cpp)
 
 # The whole shipped grid against the reference: minutes, so labelled `long` (CI excludes it).

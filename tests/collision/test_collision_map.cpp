@@ -1,0 +1,226 @@
+// The collision map of one scene against the impact solvers it is built from: interpolation error
+// of the reference map, phase averages of the verlet map, regimes, the γ → 0 and γ → 90° limits,
+// CSV against in-memory builds, and the build cost.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "collision/collision_map.hpp"
+#include "collision/table.hpp"
+#include "stickslip/version.hpp"
+
+namespace {
+using namespace stickslip;
+using namespace stickslip::collision;
+using contact::ContactKind;
+using contact::EndRule;
+
+contact::LsdParameters law(double kappa, double mu, double e_n, EndRule rule = EndRule::overlap) {
+  contact::LsdParameters p;
+  p.kappa = kappa;
+  p.mu = mu;
+  p.e_n = e_n;
+  p.end_rule = rule;
+  return p;
+}
+
+// The laws of the worked examples, a stiff-spring one and a frictionless one.
+std::vector<contact::LsdParameters> scenes() {
+  return {law(0.75, 0.5, 0.95), law(2.0 / 7, 0.1, 0.95), law(0.75, 10, 0.95), law(2.0 / 7, 0.5, 0.95),
+          law(0.75, 0.5, 0.85, EndRule::force), law(0.95, 1.0, 0.9), law(0.5, 0.0, 0.9)};
+}
+
+ImpactSetup setup(const contact::LsdParameters& p, ContactKind kind, double angle) {
+  ImpactSetup s;
+  s.law = p;
+  s.contact = kind;
+  s.angle_deg = angle;
+  return s;
+}
+
+IntegratorSettings verlet(double steps_per_tc) {
+  IntegratorSettings is;
+  is.integrator = Integrator::verlet;
+  is.steps_per_tc = steps_per_tc;
+  return is;
+}
+
+constexpr ContactKind kKinds[] = {ContactKind::pair, ContactKind::wall};
+
+TEST(CollisionMap, ReferenceMapInterpolationError) {
+  // Against the reference solver at the midpoints between nodes (the worst place of an
+  // interpolant) and at random angles. Measured: 5.4e-5 at midpoints (μ = 10 just above the
+  // sticking/stick-slip boundary near 86°, where the 0.05° refinement is coarse), 5.9e-5 at random angles.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(0.0, 89.999);
+  double max_mid = 0, max_random = 0, max_e = 0;
+  for (const auto& p : scenes()) {
+    const auto map = CollisionMap::build(p, {});
+    for (ContactKind kind : kKinds) {
+      const AngleSeries& s = map.series(kind);
+      const auto& nodes = s.node_angles_deg();
+      for (std::size_t i = 0; i + 2 < nodes.size(); ++i) {  // the last interval ends at the 90° limit
+        const double a = 0.5 * (nodes[i] + nodes[i + 1]);
+        const auto r = solve_impact(setup(p, kind, a), {});
+        max_mid = std::max(max_mid, std::abs(s.beta(a) - r.beta));
+        max_e = std::max(max_e, std::abs(s.e_n(a) - r.e_n));
+      }
+      for (int i = 0; i < 300; ++i) {
+        const double a = angle(rng);
+        max_random = std::max(max_random, std::abs(s.beta(a) - solve_impact(setup(p, kind, a), {}).beta));
+      }
+    }
+  }
+  std::printf("reference map: max |dbeta| at midpoints %.2e, at random angles %.2e; max |de_n| %.2e\n", max_mid,
+              max_random, max_e);
+  EXPECT_LT(max_mid, 1e-4);
+  EXPECT_LT(max_random, 1e-4);
+  EXPECT_LT(max_e, 1e-13);  // e_n does not depend on γ with a frozen normal
+}
+
+TEST(CollisionMap, VerletMapIsThePhaseAverageOfTheVerletSolverAtNodes) {
+  const auto p = law(0.75, 0.5, 0.95);
+  const auto map = CollisionMap::build(p, verlet(20));
+  const auto ref = CollisionMap::build(p, {});
+  for (ContactKind kind : kKinds) {
+    const AngleSeries& s = map.series(kind);
+    const auto& nodes = s.node_angles_deg();
+    double max_vs_reference = 0;
+    for (std::size_t i = 0; i + 1 < nodes.size(); i += 37) {
+      double beta = 0, e_n = 0;
+      for (int ph = 0; ph < 16; ++ph) {
+        IntegratorSettings is = verlet(20);
+        is.phase = (ph + 0.5) / 16;
+        const auto r = solve_impact(setup(p, kind, nodes[i]), is);
+        beta += r.beta;
+        e_n += r.e_n;
+      }
+      const auto at = map.at(kind, nodes[i]);
+      EXPECT_NEAR(at.beta, beta / 16, 1e-15) << nodes[i];
+      EXPECT_NEAR(at.e_n, e_n / 16, 1e-15) << nodes[i];
+      max_vs_reference = std::max(max_vs_reference, std::abs(at.beta - ref.at(kind, nodes[i]).beta));
+    }
+    EXPECT_GT(max_vs_reference, 1e-3);  // at t_c/20 the verlet map is not the reference map
+  }
+}
+
+TEST(CollisionMap, RegimeInsideEachIntervalIsTheReferenceSolversRegime) {
+  for (const auto& p : scenes()) {
+    const auto map = CollisionMap::build(p, verlet(50));  // regimes are of the reference map whatever the integrator
+    for (ContactKind kind : kKinds) {
+      const AngleSeries& s = map.series(kind);
+      const auto& b = s.boundaries_deg();
+      for (std::size_t i = 0; i < s.regimes().size(); ++i) {
+        const double lo = i == 0 ? 0.0 : b[i - 1], hi = i < b.size() ? b[i] : 89.9999;
+        for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+          const double a = std::clamp(lo + f * (hi - lo), lo + 1e-7, hi - 1e-7);
+          SCOPED_TRACE(testing::Message() << "kappa " << p.kappa << " mu " << p.mu << " " << to_string(kind)
+                                          << " angle " << a);
+          EXPECT_EQ(map.at(kind, a).regime, solve_impact(setup(p, kind, a), {}).regime);
+          EXPECT_EQ(s.regime(a), s.regimes()[i]);
+        }
+      }
+    }
+  }
+}
+
+TEST(CollisionMap, HeadOnAndGrazingLimits) {
+  for (const auto& p : scenes()) {
+    const auto map = CollisionMap::build(p, {});
+    for (ContactKind kind : kKinds) {
+      // γ = 0 is a node: the reference solver's limit γ → 0+.
+      const auto head_on = solve_impact(setup(p, kind, 0.0), {});
+      EXPECT_EQ(map.at(kind, 0.0).beta, head_on.beta);
+      EXPECT_EQ(map.at(kind, 0.0).regime, head_on.regime);
+      EXPECT_EQ(map.at(kind, -1.0).beta, head_on.beta);  // clamped to [0°, 90°]
+      // γ = 90°: β = −1 (no impulse survives v_n → 0); approached on Walton's line.
+      EXPECT_EQ(map.at(kind, 90.0).beta, -1.0);
+      EXPECT_EQ(map.at(kind, 95.0).beta, -1.0);
+      EXPECT_NEAR(map.at(kind, 90.0).e_n, map.at(kind, 45.0).e_n, 1e-13);
+      for (double a : {89.995, 89.9999}) {
+        const auto r = solve_impact(setup(p, kind, a), {});
+        EXPECT_NEAR(map.at(kind, a).beta, r.beta, 1e-9) << p.mu << " " << a;
+      }
+    }
+  }
+}
+
+TEST(CollisionMap, CsvAndInMemoryBuildsAgree) {
+  const auto p = law(0.75, 10, 0.95);
+  for (const IntegratorSettings& is : {IntegratorSettings{}, verlet(20)}) {
+    const auto memory = CollisionMap::build(p, is);
+    const auto path = std::filesystem::temp_directory_path() / "stickslip_test_collision_map.csv";
+    {
+      std::ofstream out(path);
+      write_table_csv(out, compute_table(map_table_grid(p, is)), {"test", "test"});
+    }
+    const auto csv = CollisionMap::from_csv(path.string(), p);
+    std::filesystem::remove(path);
+    for (ContactKind kind : kKinds) {
+      const AngleSeries &a = memory.series(kind), &b = csv.series(kind);
+      ASSERT_EQ(a.node_angles_deg().size(), b.node_angles_deg().size());
+      for (std::size_t i = 0; i < a.node_angles_deg().size(); ++i) {
+        const double g = a.node_angles_deg()[i];
+        EXPECT_NEAR(b.node_angles_deg()[i], g, 1e-13);
+        EXPECT_NEAR(b.node_beta()[i], a.node_beta()[i], 1e-11);  // 12 significant digits in the file
+        EXPECT_NEAR(b.node_e_n()[i], a.node_e_n()[i], 1e-11);
+        // Each at its own node: a boundary node is printed to 15 digits, so it may move across the bisected one.
+        EXPECT_EQ(csv.at(kind, b.node_angles_deg()[i]).regime, memory.at(kind, g).regime) << g;
+      }
+      ASSERT_EQ(a.boundaries_deg().size(), b.boundaries_deg().size());
+      for (std::size_t i = 0; i < a.boundaries_deg().size(); ++i)
+        EXPECT_NEAR(b.boundaries_deg()[i], a.boundaries_deg()[i], 1e-12);  // boundaries are nodes
+      EXPECT_EQ(a.regimes(), b.regimes());
+    }
+    EXPECT_NE(csv.provenance().find(std::string(to_string(is.integrator))), std::string::npos) << csv.provenance();
+  }
+}
+
+TEST(CollisionMap, ProvenanceNamesIntegratorGridLawAndVersion) {
+  const auto map = CollisionMap::build(law(0.75, 0.5, 0.95), verlet(20));
+  const std::string& s = map.provenance();
+  for (const std::string& part : {std::string("verlet steps_per_tc=20 phases=16"), std::string("spaced min(0.25 deg, 0.02 (90 deg - gamma))"),
+                                  std::string("kappa=0.75 mu=0.5 e_n=0.95 end_rule=overlap"), std::string(kVersion)})
+    EXPECT_NE(s.find(part), std::string::npos) << part << " not in: " << s;
+}
+
+TEST(CollisionMap, RefusesWhatItCannotRepresent) {
+  const auto p = law(0.75, 0.5, 0.95);
+  auto gamma_input = p;
+  gamma_input.damping_input = contact::DampingInput::gamma_per_unit_mass;
+  gamma_input.gamma_n = 1e3;
+  EXPECT_THROW(CollisionMap::build(gamma_input, {}), contact::ParameterError);
+  // Friction so high that the series is not yet on Walton's line at the last node: the γ → 90° limit
+  // cannot be bridged.
+  EXPECT_THROW(CollisionMap::build(law(0.75, 1e4, 0.95), {}), std::invalid_argument);
+  // A table without the scene's series, or made with another tangential damping.
+  const auto path = std::filesystem::temp_directory_path() / "stickslip_test_collision_map_refuse.csv";
+  {
+    std::ofstream out(path);
+    write_table_csv(out, compute_table(map_table_grid(p, {})), {"test", "test"});
+  }
+  EXPECT_THROW(CollisionMap::from_csv(path.string(), law(0.75, 0.6, 0.95)), contact::ParameterError);
+  auto damped = p;
+  damped.gamma_t_ratio = 0.5;
+  EXPECT_THROW(CollisionMap::from_csv(path.string(), damped), contact::ParameterError);
+  EXPECT_NO_THROW(CollisionMap::from_csv(path.string(), p));
+  std::filesystem::remove(path);
+}
+
+TEST(CollisionMap, BuildTakesWellUnderASecondOfCpu) {
+  for (const IntegratorSettings& is : {IntegratorSettings{}, verlet(100)}) {
+    const auto map = CollisionMap::build(law(0.75, 0.5, 0.95), is);
+    std::printf("build %s: %.3f s CPU, %zu nodes per contact kind\n", std::string(to_string(is.integrator)).c_str(),
+                map.build_cpu_seconds(), map.series(ContactKind::pair).node_angles_deg().size());
+#if !defined(__SANITIZE_ADDRESS__)
+    EXPECT_LT(map.build_cpu_seconds(), 0.5);
+#endif
+  }
+}
+
+}  // namespace
