@@ -26,6 +26,7 @@ ContactPointVelocity contact_point_velocity(const BodyState& s, const Vec3& n, c
 // (−J on j): J_n = −(1+e_n) m_eff v_n, J_t = −(1+β) m_t v_s with m_eff = m/2 (pair) or m (wall)
 // and m_t = m_eff Î/(1+Î) (= m/7, 2m/7); Δv_i = J/m, Δv_j = −J/m, Δω_i = Δω_j = (R/I) n̂ × J
 // (torque R n̂ × F_t on each sphere). Head-on (v_s = 0): J_t = 0 whatever β. j untouched for a wall.
+// Meant for approaching contacts (v_n > 0); γ > 90° (separating) has no collision to apply.
 BodyState apply_collision(const BodyState& pre, const Vec3& n, double e_n, double beta, contact::ContactKind kind,
                           double mass, double diameter);
 
