@@ -5,3 +5,8 @@ add_library(stickslip_bulk scene.cpp neighbor.cpp contacts.cpp sampler.cpp bed.c
 target_link_libraries(stickslip_bulk PUBLIC stickslip_collision stickslip_contact stickslip_common
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(stickslip_bulk PRIVATE STICKSLIP_BULK_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# bulk/event — kernels of the event-driven (hard-sphere) bed: exact free flight, first contact with
+# the vibrating bottom wall, the top wall and between two spheres, and the event calendar.
+add_library(stickslip_event event/prediction.cpp event/calendar.cpp)
+target_link_libraries(stickslip_event PUBLIC stickslip_contact nlohmann_json::nlohmann_json)

@@ -40,3 +40,9 @@ add_test(NAME table_cli_refuses_bad_friction_and_writes_nothing
 add_test(NAME impact_cli_refuses_verlet_above_stability_limit
          COMMAND sh -c "\"$0\" impact --integrator verlet --steps-per-tc 1.5 >\"$1.out\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'steps_per_tc' \"$1.err\" && test ! -s \"$1.out\""
                  $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/impact_unstable)
+
+# bulk/event: prediction kernels and calendar of the event-driven bed (stickslip_bulk only for the
+# check that the event wall is the scene's wall).
+add_executable(test_event_prediction bulk/test_event_prediction.cpp)
+target_link_libraries(test_event_prediction PRIVATE stickslip_event stickslip_bulk GTest::gtest_main)
+gtest_discover_tests(test_event_prediction DISCOVERY_TIMEOUT 60)
