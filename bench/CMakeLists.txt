@@ -8,3 +8,8 @@ target_link_libraries(bench_contact_kernel PRIVATE stickslip_contact benchmark::
 # Cost of one impact per integrator (reference, cvode Adams/BDF, verlet at t_c/10 and t_c/100).
 add_executable(bench_impact bench_impact.cpp)
 target_link_libraries(bench_impact PRIVATE stickslip_collision benchmark::benchmark)
+
+# Cost of one bottom-wall prediction of the event-driven bed on the default scene's states.
+add_executable(bench_event_prediction bench_event_prediction.cpp)
+target_link_libraries(bench_event_prediction PRIVATE stickslip_event benchmark::benchmark)
+target_compile_definitions(bench_event_prediction PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,8 +12,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kMaxRootIterations = 200;
 
 struct Sample {
-  double f;   // function value
-  double df;  // its derivative
+  double f;         // function value
+  double df;        // its derivative
+  double d2f = 0.0; // its second derivative (0: Newton steps)
 };
 
 // Safeguarded Newton on a bracket with f(lo) > 0 ≥ f(hi): returns hi of the final bracket, a time
@@ -35,8 +36,12 @@ double close_bracket(const F& f, double lo, Sample s_lo, double hi, Sample s_hi)
     if (!(width > tol) || mid <= lo || mid >= hi) break;
     double next = mid;
     if (sx.df != 0.0) {
-      // Nudged half a tolerance past the root so that the bracket also closes from the far side.
-      const double newton = x - sx.f / sx.df + (sx.f > 0.0 ? 0.5 : -0.5) * tol;
+      // The nearer root of the local quadratic f + f'δ + f''δ²/2 (Newton's δ when f'' = 0), in the
+      // form without cancellation; nudged half a tolerance past the root so that the bracket also
+      // closes from the far side.
+      const double disc = sx.df * sx.df - 2.0 * sx.f * sx.d2f;
+      const double step = disc >= 0.0 ? -2.0 * sx.f / (sx.df + std::copysign(std::sqrt(disc), sx.df)) : -sx.f / sx.df;
+      const double newton = x + step + (sx.f > 0.0 ? 0.5 : -0.5) * tol;
       // Accept only inside the bracket and while the steps at least halve (otherwise bisect).
       if (newton > lo && newton < hi && std::abs(newton - x) <= 0.5 * last_step) next = newton;
     }
@@ -86,7 +91,7 @@ class BottomGap {
   bool sine_;
 };
 
-Sample value_of(const BottomGap::Value& v) { return {v.h, v.dh}; }
+Sample value_of(const BottomGap::Value& v) { return {v.h, v.dh, v.d2h}; }
 Sample slope_of(const BottomGap::Value& v) { return {v.dh, v.d2h}; }
 Sample minus_slope_of(const BottomGap::Value& v) { return {-v.dh, -v.d2h}; }
 
@@ -144,8 +149,11 @@ class CurvatureZeros {
 
 constexpr double kNone = -1.0;  // sentinel of piece_contact: no point of S on the piece
 
-// Earliest point of S = {h ≤ 0, h' < 0} on [p, q], where h is convex or concave throughout.
-double piece_contact(const BottomGap& gap, bool convex, double p, const BottomGap::Value& vp, double q,
+// Earliest point of S = {h ≤ 0, h' < 0} on [p, q], where h is convex or concave throughout and
+// |h''| ≤ m. Every bracket handed to close_bracket has, besides the crossing sought, no point
+// where h is within round-off of 0: near a departure (h(p) ≈ 0, h'(p) > 0) or an exit at q
+// (h(q) ≈ 0, h'(q) > 0) the evaluated sign of h is noise, and bisection could land there.
+double piece_contact(const BottomGap& gap, bool convex, double m, double p, const BottomGap::Value& vp, double q,
                      const BottomGap::Value& vq) {
   auto value = [&](double t) { return value_of(gap(t)); };
   if (!convex) {
@@ -153,8 +161,13 @@ double piece_contact(const BottomGap& gap, bool convex, double p, const BottomGa
     BottomGap::Value v_max = vp;
     if (vp.dh > 0.0) {
       if (vq.dh >= 0.0 || vq.h > 0.0) return kNone;
-      if (vp.h > 0.0) return close_bracket(value, p, value_of(vp), q, value_of(vq));
-      // Leaving from h(p) ≤ 0: did the particle get out before h' turned negative?
+      // Step off the departure: h ≥ h(p) + h'(p)τ − mτ²/2, so h(p + h'(p)/m) ≥ h(p) + h'(p)²/2m.
+      const double off = p + vp.dh / m;
+      if (off < q) {
+        const BottomGap::Value v_off = gap(off);
+        if (v_off.h > 0.0) return close_bracket(value, off, value_of(v_off), q, value_of(vq));
+      }
+      // Leaving too slowly for that: did the particle get out before h' turned negative?
       t_max_gap = close_bracket([&](double t) { return slope_of(gap(t)); }, p, slope_of(vp), q, slope_of(vq));
       v_max = gap(t_max_gap);
     } else if (vq.dh >= 0.0) {
@@ -166,7 +179,17 @@ double piece_contact(const BottomGap& gap, bool convex, double p, const BottomGa
   }
   if (vp.dh >= 0.0) return kNone;
   if (vp.h <= 0.0) return p;
-  if (vq.h <= 0.0) return close_bracket(value, p, value_of(vp), q, value_of(vq));
+  if (vq.h <= 0.0) {
+    if (vq.dh > 0.0) {
+      // Leaving again at q: step back, h ≤ h(q) − h'(q)τ + mτ²/2, so h(q − h'(q)/m) ≤ h(q) − h'(q)²/2m.
+      const double back = q - vq.dh / m;
+      if (back > p) {
+        const BottomGap::Value v_back = gap(back);
+        if (v_back.h <= 0.0) return close_bracket(value, p, value_of(vp), back, value_of(v_back));
+      }
+    }
+    return close_bracket(value, p, value_of(vp), q, value_of(vq));
+  }
   if (vq.dh <= 0.0) return kNone;
   // Minimum inside, both ends above: the tangents at p and q bound h from below.
   const double span = q - p;
@@ -260,26 +283,47 @@ WallHit predict_bottom_wall(double z0, double vz, double t0, double t_max, doubl
   const double t_stop = std::min(t_end, t_max);
   if (!(t_start <= t_stop) || t_stop == kNever) return {};
 
+  // Starting within reach of the wall and rising above it, the particle is out of reach between
+  // the two crossings of max z_w: 2|D|/(vz + √disc) and (vz + √disc)/g, D = z_rel − max z_w ≤ 0.
+  double gap_from = kNever, gap_to = kNever;
+  if (z_rel <= top && vz > 0.0) {
+    const double disc = vz * vz + 2.0 * gravity * (z_rel - top);
+    if (disc > 0.0) {
+      const double sq = std::sqrt(disc);
+      gap_from = widened(t0, 2.0 * (top - z_rel) / (vz + sq), 1.0);
+      gap_to = gravity > 0.0 ? widened(t0, (vz + sq) / gravity, -1.0) : kNever;
+      if (!(gap_from < gap_to)) gap_from = gap_to = kNever;
+    }
+  }
+
   const BottomGap gap(z0, vz, t0, radius, gravity, wall);
   const CurvatureZeros zeros(gravity, wall);
-  long long j = zeros.exist() ? zeros.first_after(t_start) : 0;
-  double p = t_start;
-  BottomGap::Value vp = gap(p);
-  for (;;) {
-    double q = t_stop;
-    bool convex = false;
-    if (zeros.exist()) {
-      q = std::min(q, zeros.time(j));
-      convex = CurvatureZeros::convex_before(j);
+  const double omega = wall.angular_frequency();
+  const double max_curvature = gravity + wall.amplitude * omega * omega;  // |h''| ≤ g + Aω²
+  // Earliest point of S on [from, to], piece by piece.
+  auto scan = [&](double from, double to) -> double {
+    long long j = zeros.exist() ? zeros.first_after(from) : 0;
+    double p = from;
+    BottomGap::Value vp = gap(p);
+    for (;;) {
+      double q = to;
+      bool convex = false;
+      if (zeros.exist()) {
+        q = std::min(q, zeros.time(j));
+        convex = CurvatureZeros::convex_before(j);
+      }
+      const BottomGap::Value vq = gap(q);
+      const double t = piece_contact(gap, convex, max_curvature, p, vp, q, vq);
+      if (t != kNone || q >= to) return t;
+      p = q;
+      vp = vq;
+      ++j;
     }
-    const BottomGap::Value vq = gap(q);
-    const double t = piece_contact(gap, convex, p, vp, q, vq);
-    if (t != kNone) return {t, wall.position(t), wall.velocity(t)};
-    if (q >= t_stop) return {};
-    p = q;
-    vp = vq;
-    ++j;
-  }
+  };
+  double t = scan(t_start, std::min(t_stop, gap_from));
+  if (t == kNone && gap_to <= t_stop) t = scan(gap_to, t_stop);
+  if (t == kNone) return {};
+  return {t, wall.position(t), wall.velocity(t)};
 }
 
 double lift_off_time(double t, double gravity, const VibratingWall& wall) {

@@ -95,7 +95,8 @@ struct WallHit {
 //    h(t_m) < 0, the crossing is bracketed by [p, t_m].
 // Only the part of [t0, t_max] where contact is possible is cut into pieces: from the time the
 // centre falls to R + max z_w (before it h > 0) to the time it falls to R + min z_w (by then
-// h ≤ 0: the crossing has happened), both closed-form parabola roots, widened by kBandMargin.
+// h ≤ 0: the crossing has happened), leaving out the flight above R + max z_w of a particle that
+// starts within reach and rises out of it; all closed-form parabola roots, widened by kBandMargin.
 // Brackets are refined by a safeguarded Newton iteration (Newton from the last iterate, nudged half
 // a tolerance past the root so the bracket closes from both sides; bisection whenever the step
 // leaves the bracket or the bracket fails to halve), which keeps h(lo) > 0 ≥ h(hi).

@@ -349,6 +349,9 @@ TEST(BottomWall, RandomStatesFindTheEarliestContact) {
       const double vz = (i % 2 == 0 ? fast(rng) : slow(rng)) + (i % 4 == 1 ? w.velocity(t0) : 0.0);
       const double z0 = kR + w.position(t0) + gap0;
       check_against_reference(z0, vz, t0, t0 + 250.0, w, st, "random");
+      // Just after a collision: gap 0 up to the round-off of R + z_w, leaving at 1e-3 … 30 √(gd).
+      const double leaving = w.velocity(t0) + std::pow(10.0, -3.0 + 4.5 * u(rng));
+      check_against_reference(kR + w.position(t0), leaving, t0, t0 + 250.0, w, st, "departing");
     }
     std::printf("wall A=%g f=%g %s: %d cases, %d contacts, worst |dt|/tol = %.2e\n", w.amplitude, w.frequency,
                 std::string(to_string(w.motion)).c_str(), st.cases, st.hits, st.worst);
