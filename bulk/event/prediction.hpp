@@ -85,21 +85,28 @@ struct WallHit {
 // and h has at most one extremum there; the first point of S on such a piece [p, q] follows from
 // h, h' at the two ends:
 //  - concave (h'' ≤ 0): if h(p) > 0 ≥ h(q) the superlevel set {h > 0} is an interval containing p,
-//    so there is exactly one crossing, bracketed by [p, q]; if h'(q) ≥ 0 or h(q) > 0 there is none;
-//    from h(p) ≤ 0 (leaving after a collision) the maximum t_M (the zero of h') is located: if
-//    h(t_M) ≤ 0 the particle never got out and t_M is returned (contact with zero approach
-//    speed, the onset of a resting contact), otherwise the crossing is bracketed by [t_M, q];
+//    so there is exactly one crossing in [p, q]; if h'(q) ≥ 0 or h(q) > 0 there is none;
 //  - convex (h'' > 0): none if h'(p) ≥ 0; t = p if h(p) ≤ 0 < −h'(p); if h(q) ≤ 0 one crossing in
 //    [p, q]; if h(q) > 0 and the minimum is inside, the two tangents at p and q bound h from below
 //    (their intersection value > 0: no contact); otherwise the minimum t_m is located and, if
 //    h(t_m) < 0, the crossing is bracketed by [p, t_m].
+// Round-off: right after a collision h(p) is 0 ± round-off, and there the evaluated sign of h is
+// noise that bisection could mistake for a crossing (the old collision again). So no bracket
+// touches such a point: leaving at p (h'(p) > 0, concave piece) the bracket starts at
+// p + h'(p)/M, where h ≥ h(p) + h'(p)²/2M (M = g + Aω² ≥ |h''|); if h is still ≤ 0 there the
+// maximum t_M (zero of h') is located: h(t_M) ≤ 0 means the particle never got out and t_M is
+// returned (contact with zero approach speed: the onset of a resting contact, see lift_off_time),
+// otherwise the crossing is bracketed by [t_M, q]. Symmetrically, leaving again at q (convex
+// piece, h(q) ≤ 0 < h'(q)) the bracket ends at q − h'(q)/M, where h ≤ h(q) − h'(q)²/2M.
 // Only the part of [t0, t_max] where contact is possible is cut into pieces: from the time the
 // centre falls to R + max z_w (before it h > 0) to the time it falls to R + min z_w (by then
 // h ≤ 0: the crossing has happened), leaving out the flight above R + max z_w of a particle that
 // starts within reach and rises out of it; all closed-form parabola roots, widened by kBandMargin.
-// Brackets are refined by a safeguarded Newton iteration (Newton from the last iterate, nudged half
-// a tolerance past the root so the bracket closes from both sides; bisection whenever the step
-// leaves the bracket or the bracket fails to halve), which keeps h(lo) > 0 ≥ h(hi).
+// Brackets are refined by a safeguarded Newton iteration (the root of the local quadratic
+// h + h'δ + h''δ²/2 from the last iterate, nudged half a tolerance past the root so the bracket
+// closes from both sides; bisection whenever the step leaves the bracket or fails to halve),
+// which keeps h(lo) > 0 ≥ h(hi). About 8 evaluations of h (one sin and cos each) per call on the
+// default bed.
 //
 // Guarantees (exact arithmetic for h; in floating point up to the round-off of h):
 //  - never a missed collision: every piece is decided by monotonicity/convexity, not sampling;
