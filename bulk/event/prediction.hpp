@@ -74,7 +74,9 @@ struct WallHit {
 // First collision of a particle (centre height z0, vertical velocity vz at time t0) with the
 // vibrating bottom wall in [t0, t_max]: the earliest t in S for the gap
 //     h(t) = z0 + vz τ − ½ g τ² − R − z_w(t),  τ = t − t0,
-// or none (time = kNever). Returns t0 itself only for an approaching overlap (h(t0) ≤ 0, h'(t0) < 0).
+// or none (time = kNever). Returns t0 itself only for an approaching overlap (h(t0) ≤ 0, h'(t0) < 0);
+// a particle leaving too slowly to get out of a round-off overlap gets a contact with zero
+// approach speed where the wall catches up with it (below: "never got out").
 // Preconditions: g ≥ 0, A ≥ 0, f > 0 when A > 0, radius > 0, finite inputs; t_max may be kNever
 // (with g > 0 the answer is then always finite; with g = 0 the search also ends once the particle
 // has risen above the wall's reach).
