@@ -49,3 +49,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME docs_references_checker_finds_planted_errors
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_references.py --self-test)
 endif()
+
+# bulk/event: prediction kernels and calendar of the event-driven bed (stickslip_bulk only for the
+# check that the event wall is the scene's wall).
+add_executable(test_event_prediction bulk/test_event_prediction.cpp)
+target_link_libraries(test_event_prediction PRIVATE stickslip_event stickslip_bulk GTest::gtest_main)
+gtest_discover_tests(test_event_prediction DISCOVERY_TIMEOUT 60)
