@@ -45,9 +45,10 @@ class Engine {
   virtual std::string_view name() const = 0;   // the scene's `engine` value
   virtual std::string integrator() const = 0;  // how the dynamics is integrated, for every output
   virtual std::string time_step_text() const = 0;  // the time step of every stage, for every output
-  // The impact solver whose binary collisions this engine's contacts reproduce (beta_table.csv):
-  // velocity Verlet at the sampling stage's dt for the soft DEM, the collision map's for the event engine.
-  virtual collision::IntegratorSettings map_integrator() const = 0;
+  // The impact solver whose binary collisions of `kind` this engine's contacts reproduce
+  // (beta_table.csv): velocity Verlet at the sampling stage's dt for the soft DEM, the collision
+  // map's for the event engine.
+  virtual collision::IntegratorSettings map_integrator(contact::ContactKind kind) const = 0;
   virtual StageGrid grid(int stage) const = 0;
   // Advances `quanta` quanta of stage clock.stage (clock.time, step_in_stage, total_steps move on);
   // in a sampling stage the contacts that end go to `log`.
@@ -71,5 +72,9 @@ class Engine {
 // The engine the scene names (scene.engine), starting from `initial`; with `initial` == nullptr
 // an empty engine to be filled by read_state.
 std::unique_ptr<Engine> make_engine(const Scene& scene, const Particles* initial);
+
+// Velocity Verlet at dt = t_c/steps_per_tc with t_c of the scene's tc_contact, as the impact
+// solver takes it for a contact of `kind`: steps per that contact's own t_c.
+collision::IntegratorSettings verlet_at_scene_dt(const Scene& scene, double steps_per_tc, contact::ContactKind kind);
 
 }  // namespace stickslip::bulk

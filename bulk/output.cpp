@@ -216,11 +216,14 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   // plot of the bed's β against it (and BedValidation.BinaryPairBetaMatchesTheImpactSolver).
   std::ostringstream bt;
   {
-    collision::IntegratorSettings is = bed.engine().map_integrator();
-    const bool verlet = is.integrator == collision::Integrator::verlet;
+    const collision::IntegratorSettings pair_is = bed.engine().map_integrator(contact::ContactKind::pair);
+    const collision::IntegratorSettings wall_is = bed.engine().map_integrator(contact::ContactKind::wall);
+    const bool verlet = pair_is.integrator == collision::Integrator::verlet;
     const int phases = verlet ? 16 : 1;
-    bt << meta << "# impact solver: " << collision::to_string(is.integrator);
-    if (verlet) bt << ", dt = t_c/" << is.steps_per_tc << ", beta averaged over 16 touch phases (phase = (k + 0.5)/16)";
+    bt << meta << "# impact solver: " << collision::to_string(pair_is.integrator);
+    if (verlet)
+      bt << ", dt = t_c/" << pair_is.steps_per_tc << " (pair), t_c/" << wall_is.steps_per_tc
+         << " (wall), beta averaged over 16 touch phases (phase = (k + 0.5)/16)";
     bt << "\nangle_deg,beta_pair,beta_pair_spread,beta_wall,beta_wall_spread\n";
     for (double angle = 1.0; angle < 90.0; angle += 2.0) {
       bt << angle;
@@ -229,6 +232,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
         setup.law = s.law;
         setup.contact = kind;
         setup.angle_deg = angle;
+        collision::IntegratorSettings is = kind == contact::ContactKind::pair ? pair_is : wall_is;
         double sum = 0, lo = 1e9, hi = -1e9;
         for (int k = 0; k < phases; ++k) {
           is.phase = (k + 0.5) / phases;

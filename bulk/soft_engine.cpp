@@ -426,13 +426,11 @@ std::string SoftEngine::time_step_text() const {
   return o.str();
 }
 
-collision::IntegratorSettings SoftEngine::map_integrator() const {
-  collision::IntegratorSettings is;
-  is.integrator = collision::Integrator::verlet;
-  is.steps_per_tc = scene_.stages.back().steps_per_tc;
+collision::IntegratorSettings SoftEngine::map_integrator(contact::ContactKind kind) const {
+  double steps_per_tc = scene_.stages.back().steps_per_tc;
   for (const auto& st : scene_.stages)
-    if (st.sample) is.steps_per_tc = st.steps_per_tc;
-  return is;
+    if (st.sample) steps_per_tc = st.steps_per_tc;
+  return verlet_at_scene_dt(scene_, steps_per_tc, kind);
 }
 
 void SoftEngine::summarize(nlohmann::json& j, double wall_seconds) const {

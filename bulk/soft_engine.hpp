@@ -23,7 +23,7 @@ class SoftEngine final : public Engine {
   std::string_view name() const override { return "soft"; }
   std::string integrator() const override;
   std::string time_step_text() const override;
-  collision::IntegratorSettings map_integrator() const override;
+  collision::IntegratorSettings map_integrator(contact::ContactKind kind) const override;
   StageGrid grid(int stage) const override;
   void advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) override;
   void end_stage() override;

@@ -99,29 +99,35 @@ TableGrid map_table_grid(const contact::LsdParameters& law, const IntegratorSett
 
 CollisionMap CollisionMap::build(const contact::LsdParameters& law, const IntegratorSettings& integrator,
                                  const MapGrid& grid) {
-  const double c0 = cpu_seconds();
-  const TableGrid g = map_table_grid(law, integrator, grid);
-  const double last = g.angles_deg.back();
-  const Table t = compute_table(g);
+  return build(law, integrator, integrator, grid);
+}
 
-  auto series_of = [&](ContactKind kind) {
+CollisionMap CollisionMap::build(const contact::LsdParameters& law, const IntegratorSettings& pair_integrator,
+                                 const IntegratorSettings& wall_integrator, const MapGrid& grid) {
+  const double c0 = cpu_seconds();
+  double last = 0.0;
+  auto series_of = [&](ContactKind kind, const IntegratorSettings& integrator) {
+    TableGrid g = map_table_grid(law, integrator, grid);
+    g.contacts = {kind};
+    last = g.angles_deg.back();
+    const Table t = compute_table(g);
     std::vector<double> angle, e_n, beta;
-    for (const auto& r : t.rows)
-      if (r.contact == kind) {
-        angle.push_back(r.angle_deg);
-        e_n.push_back(r.e_n);
-        beta.push_back(r.beta);
-      }
-    for (const auto& s : t.series)
-      if (s.contact == kind) return AngleSeries(std::move(angle), std::move(e_n), std::move(beta), s.boundaries_deg, s.regimes);
-    throw std::logic_error("compute_table returned no series for a contact kind");
+    for (const auto& r : t.rows) {
+      angle.push_back(r.angle_deg);
+      e_n.push_back(r.e_n);
+      beta.push_back(r.beta);
+    }
+    if (t.series.size() != 1) throw std::logic_error("compute_table returned no series for a contact kind");
+    return AngleSeries(std::move(angle), std::move(e_n), std::move(beta), t.series[0].boundaries_deg,
+                       t.series[0].regimes);
   };
-  AngleSeries pair = series_of(ContactKind::pair), wall = series_of(ContactKind::wall);
+  AngleSeries pair = series_of(ContactKind::pair, pair_integrator);
+  AngleSeries wall = series_of(ContactKind::wall, wall_integrator);
 
   std::ostringstream p;
-  p << "collision map (computed): integrator " << describe_integrator(integrator, grid.verlet_phases)
-    << "; gamma nodes from 0 to " << last << " deg spaced min(" << grid.step_deg << " deg, " << grid.grazing_fraction
-    << " (90 deg - gamma))";
+  p << "collision map (computed): integrator pair " << describe_integrator(pair_integrator, grid.verlet_phases)
+    << ", wall " << describe_integrator(wall_integrator, grid.verlet_phases) << "; gamma nodes from 0 to " << last
+    << " deg spaced min(" << grid.step_deg << " deg, " << grid.grazing_fraction << " (90 deg - gamma))";
   if (grid.refine_step_deg > 0)
     p << " + boundary and +-" << grid.refine_window_deg << " deg at " << grid.refine_step_deg
       << " deg around each regime boundary (reference, bisected to 1e-9 deg)";

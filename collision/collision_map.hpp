@@ -40,6 +40,10 @@ class CollisionMap {
   // Needs damping_input = restitution (the tables' e_n target). Throws contact::ParameterError.
   static CollisionMap build(const contact::LsdParameters& law, const IntegratorSettings& integrator,
                             const MapGrid& grid = {});
+  // The same with its own integrator for each contact kind (a DEM's one dt is a different number of
+  // steps per t_c for pair and wall contacts).
+  static CollisionMap build(const contact::LsdParameters& law, const IntegratorSettings& pair_integrator,
+                            const IntegratorSettings& wall_integrator, const MapGrid& grid = {});
   // From a CSV written by `stickslip table` holding the law's series for pair and wall; refuses a
   // table made with another γ_t/γ_n. Regimes from the rows (AngleSeries::from_node_regimes).
   // Throws std::runtime_error (unreadable file) or contact::ParameterError (series absent).

@@ -66,6 +66,12 @@ void EventCalendar::compact() {
   for (std::size_t i = heap_.size() / 2; i-- > 0;) sift_down(i);
 }
 
+void EventCalendar::restore(std::vector<Event> heap, std::vector<std::uint64_t> counters) {
+  heap_ = std::move(heap);
+  counters_ = std::move(counters);
+  for (std::size_t i = heap_.size() / 2; i-- > 0;) sift_down(i);  // a valid heap whatever the input order
+}
+
 void EventCalendar::sift_up(std::size_t i) {
   const Event e = heap_[i];
   while (i > 0) {

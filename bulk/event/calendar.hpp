@@ -55,6 +55,11 @@ class EventCalendar {
   void clear() { heap_.clear(); }
   void compact();  // drops every stale event (O(n)); bounds the heap after many invalidations
 
+  // For checkpoints: the scheduled events (heap order) and the counters, and their restoration.
+  const std::vector<Event>& entries() const { return heap_; }
+  const std::vector<std::uint64_t>& counters() const { return counters_; }
+  void restore(std::vector<Event> heap, std::vector<std::uint64_t> counters);
+
  private:
   void drop_stale_top();
   void sift_up(std::size_t i);

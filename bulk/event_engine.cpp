@@ -1,0 +1,472 @@
+#include "bulk/event_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "collision/outcome.hpp"
+#include "stickslip/version.hpp"
+
+namespace stickslip::bulk {
+
+using contact::ContactKind;
+using event::EventType;
+using event::kNever;
+
+namespace {
+
+// The exact map, or the DEM's at dt = t_c/N (t_c of tc_contact, the soft engine's own step).
+collision::IntegratorSettings map_settings(const Scene& s, ContactKind kind) {
+  if (s.event_map == EventMap::verlet) return verlet_at_scene_dt(s, s.event_map_steps_per_tc, kind);
+  return {};
+}
+
+collision::CollisionMap make_map(const Scene& s) {
+  if (s.law.damping_input != contact::DampingInput::restitution)
+    throw contact::ParameterError("law.damping_input", std::string(contact::to_string(s.law.damping_input)),
+                                  "restitution with engine = event (the collision map is made for target e_n)");
+  if (!s.event_table.empty()) return collision::CollisionMap::from_csv(s.event_table, s.law);
+  return collision::CollisionMap::build(s.law, map_settings(s, ContactKind::pair), map_settings(s, ContactKind::wall));
+}
+
+}  // namespace
+
+EventEngine::EventEngine(const Scene& scene, const Particles* initial)
+    : scene_(scene), map_(make_map(scene)), wall_(event::VibratingWall::of(scene)) {
+  radius_ = 0.5 * scene_.law.diameter;
+  tc_pair_ = contact::timescales(scene_.law, ContactKind::pair).contact_duration(scene_.law.end_rule);
+  tc_wall_ = contact::timescales(scene_.law, ContactKind::wall).contact_duration(scene_.law.end_rule);
+  columns_ = static_cast<int>(std::floor(scene_.base_length / scene_.law.diameter));
+  column_width_ = scene_.base_length / columns_;
+  if (initial) start(*initial);
+}
+
+void EventEngine::start(const Particles& initial) {
+  n_ = initial.size();
+  x_ = initial.position;
+  v_ = initial.velocity;
+  w_ = initial.spin;
+  t_.assign(n_, 0.0);
+  last_collision_.assign(n_, -std::numeric_limits<double>::infinity());
+  column_.assign(n_, 0);
+  slot_.assign(n_, 0);
+  members_.assign(static_cast<std::size_t>(columns_) * columns_, {});
+  calendar_ = event::EventCalendar(static_cast<std::size_t>(n_));
+  const double L = scene_.base_length;
+  for (int i = 0; i < n_; ++i) {
+    x_[i].x -= L * std::floor(x_[i].x / L);
+    x_[i].y -= L * std::floor(x_[i].y / L);
+    insert_into_column(i, column_of(x_[i].x, x_[i].y));
+  }
+  for (int i = 0; i < n_; ++i) predict(i, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Columns and free flight
+
+int EventEngine::column_of(double x, double y) const {
+  const int cx = std::clamp(static_cast<int>(std::floor(x / column_width_)), 0, columns_ - 1);
+  const int cy = std::clamp(static_cast<int>(std::floor(y / column_width_)), 0, columns_ - 1);
+  return cy * columns_ + cx;
+}
+
+void EventEngine::insert_into_column(int i, int column) {
+  auto& m = members_[column];
+  column_[i] = column;
+  slot_[i] = static_cast<std::int32_t>(m.size());
+  m.push_back(i);
+}
+
+void EventEngine::remove_from_column(int i) {
+  auto& m = members_[column_[i]];
+  const int last = m.back();
+  m[slot_[i]] = last;
+  slot_[last] = slot_[i];
+  m.pop_back();
+}
+
+void EventEngine::bring_to(int i, double t) {
+  x_[i] = event::position_at(x_[i], v_[i], t_[i], t, scene_.gravity);
+  v_[i] = event::velocity_at(v_[i], t_[i], t, scene_.gravity);
+  t_[i] = t;
+}
+
+// Next crossing of a column boundary from the particle's stored state (flights are straight lines
+// in x and y): its time and direction. A function of the stored state only, so that the direction
+// found when the crossing is processed is the one that was scheduled.
+namespace {
+struct NextCrossing {
+  double time = kNever;
+  int direction = 0;
+};
+NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int cy, double width) {
+  NextCrossing c;
+  auto consider = [&](double position, double velocity, int cell, int plus, int minus) {
+    if (velocity > 0) {
+      const double when = t + std::max(0.0, ((cell + 1) * width - position) / velocity);
+      if (when < c.time) c = {when, plus};
+    } else if (velocity < 0) {
+      const double when = t + std::max(0.0, (cell * width - position) / velocity);
+      if (when < c.time) c = {when, minus};
+    }
+  };
+  consider(x.x, v.x, cx, 0, 1);
+  consider(x.y, v.y, cy, 2, 3);
+  return c;
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Prediction
+
+void EventEngine::predict_pair_with(int i, int column, double shift_x, double shift_y, double now) {
+  const double g = scene_.gravity, d = scene_.law.diameter;
+  const Vec3 ri = event::position_at(x_[i], v_[i], t_[i], now, g), vi = event::velocity_at(v_[i], t_[i], now, g);
+  for (const int j : members_[column]) {
+    if (j == i) continue;
+    Vec3 rj = event::position_at(x_[j], v_[j], t_[j], now, g);
+    rj.x += shift_x;
+    rj.y += shift_y;
+    const double when = event::predict_pair(ri - rj, vi - event::velocity_at(v_[j], t_[j], now, g), now, d);
+    if (when != kNever) calendar_.schedule(when, EventType::pair_collision, i, j);
+  }
+}
+
+void EventEngine::predict(int i, double now, bool pairs_only_new_columns, int crossing) {
+  const int cx = column_[i] % columns_, cy = column_[i] / columns_;
+  const double L = scene_.base_length;
+  auto neighbour = [&](int dx, int dy) {
+    int nx = cx + dx, ny = cy + dy;
+    double sx = 0, sy = 0;  // image of the neighbour column's particles
+    if (nx < 0) nx += columns_, sx = -L;
+    if (nx >= columns_) nx -= columns_, sx = L;
+    if (ny < 0) ny += columns_, sy = -L;
+    if (ny >= columns_) ny -= columns_, sy = L;
+    predict_pair_with(i, ny * columns_ + nx, sx, sy, now);
+  };
+  if (!pairs_only_new_columns) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) neighbour(dx, dy);
+    const double g = scene_.gravity;
+    const double z = event::position_at(x_[i], v_[i], t_[i], now, g).z;
+    const double vz = event::velocity_at(v_[i], t_[i], now, g).z;
+    calendar_.schedule(event::predict_bottom_wall(z, vz, now, kNever, radius_, g, wall_).time, EventType::bottom_wall,
+                       i);
+    calendar_.schedule(event::predict_top_wall(z, vz, now, radius_, g, scene_.top_wall_height), EventType::top_wall, i);
+  } else {
+    // After a crossing only the row or column of columns that entered the 3 × 3 neighbourhood is new.
+    for (int k = -1; k <= 1; ++k) {
+      if (crossing == kPlusX) neighbour(1, k);
+      if (crossing == kMinusX) neighbour(-1, k);
+      if (crossing == kPlusY) neighbour(k, 1);
+      if (crossing == kMinusY) neighbour(k, -1);
+    }
+  }
+  calendar_.schedule(next_crossing(x_[i], v_[i], t_[i], cx, cy, column_width_).time, EventType::cell_crossing, i);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Events
+
+bool EventEngine::collapse_guard(int i, double now, double window) const { return now - last_collision_[i] < window; }
+
+void EventEngine::record(int i, int j, const Vec3& normal, const collision::BodyState& pre,
+                         const collision::BodyState& post, ContactKind kind, collision::Regime regime, bool binary,
+                         double now, ContactLog& log) const {
+  if (!log.count_ended()) return;
+  ContactRecord r;
+  r.i = i;
+  r.j = j;
+  r.t_start = r.t_end = now;
+  r.normal = normal;
+  r.pre = pre;
+  r.post = post;
+  r.binary = binary;
+  r.regime = regime;
+  r.sliding_fraction = std::numeric_limits<double>::quiet_NaN();  // no contact duration: not defined
+  const collision::Outcome o = collision::measure(pre, post, normal, kind, scene_.law.mass, scene_.law.diameter);
+  r.speed = o.speed;
+  r.impact_angle_deg = o.angle_deg;
+  r.e_n = o.e_n;
+  r.beta = o.beta;
+  // measure gives energies in units of m|G|²; the paper's unit is m U_0².
+  const double u0 = scene_.base_velocity();
+  const double to_paper = u0 > 0 ? (o.speed * o.speed) / (u0 * u0) : 1.0;
+  r.delta_E = o.energy.delta_total * to_paper;
+  r.exchange = o.energy.exchange * to_paper;
+  r.theta = o.energy.theta;
+  r.delta_translational = o.energy.delta_translational * to_paper;
+  r.delta_rotational = o.energy.delta_rotational * to_paper;
+  log.keep(r);
+}
+
+void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactLog& log) {
+  bring_to(i, now);
+  bring_to(j, now);
+  const double d = scene_.law.diameter;
+  // At contact |r_ij| = d < L/2, so the minimum image is the colliding one.
+  const Vec3 r = event::minimum_image(x_[i] - x_[j], scene_.base_length, scene_.base_length);
+  const Vec3 n = (-1.0 / norm(r)) * r;  // from i to j
+  const collision::BodyState pre{v_[i], v_[j], w_[i], w_[j]};
+  const auto g = collision::contact_point_velocity(pre, n, ContactKind::pair, d);
+  calendar_.invalidate(i);
+  calendar_.invalidate(j);
+  if (g.normal > 0.0) {
+    const bool collapse = collapse_guard(i, now, tc_pair_) || collapse_guard(j, now, tc_pair_);
+    const auto p = map_.at(ContactKind::pair, g.angle_deg());
+    const collision::BodyState post =
+        collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::pair,
+                                   scene_.law.mass, d);
+    v_[i] = post.v_i;
+    v_[j] = post.v_j;
+    w_[i] = post.omega_i;
+    w_[j] = post.omega_j;
+    last_collision_[i] = last_collision_[j] = now;
+    ++pair_collisions_;
+    ++collisions_this_process_;
+    if (collapse) ++tc_model_events_;
+    if (sampling) record(i, j, n, pre, post, ContactKind::pair, p.regime, !collapse, now, log);
+  }
+  predict(i, now);
+  predict(j, now);
+}
+
+void EventEngine::collide_wall(int i, int wall, double now, bool sampling, ContactLog& log) {
+  bring_to(i, now);
+  const bool bottom = wall == kBottomWall;
+  const Vec3 v_wall{0.0, 0.0, bottom ? wall_.velocity(now) : 0.0};
+  const Vec3 n{0.0, 0.0, bottom ? -1.0 : 1.0};  // from the particle to the wall
+  const collision::BodyState pre{v_[i] - v_wall, Vec3{}, w_[i], Vec3{}};
+  const auto g = collision::contact_point_velocity(pre, n, ContactKind::wall, scene_.law.diameter);
+  calendar_.invalidate(i);
+  if (g.normal > 0.0) {
+    const bool collapse = collapse_guard(i, now, tc_wall_);
+    const auto p = map_.at(ContactKind::wall, g.angle_deg());
+    const collision::BodyState post =
+        collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::wall,
+                                   scene_.law.mass, scene_.law.diameter);
+    v_[i] = post.v_i + v_wall;
+    w_[i] = post.omega_i;
+    last_collision_[i] = now;
+    ++wall_collisions_;
+    ++collisions_this_process_;
+    if (collapse) ++tc_model_events_;
+    if (sampling) record(i, wall, n, pre, post, ContactKind::wall, p.regime, !collapse, now, log);
+  }
+  predict(i, now);
+}
+
+void EventEngine::cross(int i, double now) {
+  const int cx = column_[i] % columns_, cy = column_[i] / columns_;
+  const int direction = next_crossing(x_[i], v_[i], t_[i], cx, cy, column_width_).direction;
+  bring_to(i, now);
+  const double L = scene_.base_length;
+  int nx = cx, ny = cy;
+  switch (direction) {
+    case kPlusX:
+      if (++nx == columns_) nx = 0, x_[i].x -= L;
+      break;
+    case kMinusX:
+      if (--nx < 0) nx = columns_ - 1, x_[i].x += L;
+      break;
+    case kPlusY:
+      if (++ny == columns_) ny = 0, x_[i].y -= L;
+      break;
+    default:
+      if (--ny < 0) ny = columns_ - 1, x_[i].y += L;
+      break;
+  }
+  remove_from_column(i);
+  insert_into_column(i, ny * columns_ + nx);
+  ++crossings_;
+  predict(i, now, true, direction);
+}
+
+void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) {
+  const StageGrid g = grid(clock.stage);
+  const double target = clock.stage_start_time + static_cast<double>(clock.step_in_stage + quanta) * g.quantum;
+  const std::size_t compact_above = 8 * static_cast<std::size_t>(n_) + 1024;
+  for (;;) {
+    const auto next = calendar_.peek();
+    if (!next || next->time > target) break;
+    calendar_.pop();
+    const event::Event& e = *next;
+    switch (e.type) {
+      case EventType::pair_collision: collide_pair(e.a, e.b, e.time, sampling, log); break;
+      case EventType::bottom_wall: collide_wall(e.a, kBottomWall, e.time, sampling, log); break;
+      case EventType::top_wall: collide_wall(e.a, kTopWall, e.time, sampling, log); break;
+      case EventType::cell_crossing: cross(e.a, e.time); break;
+      case EventType::sample: break;
+    }
+    ++events_;
+    ++events_this_process_;
+    if (calendar_.size() > compact_above) calendar_.compact();
+  }
+  clock.step_in_stage += quanta;
+  clock.time = clock.stage_start_time + static_cast<double>(clock.step_in_stage) * g.quantum;
+  clock.total_steps += quanta;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The run's view
+
+StageGrid EventEngine::grid(int stage) const {
+  const Stage& st = scene_.stages[stage];
+  StageGrid g;
+  g.quanta = st.duration > 0 ? std::max(1L, std::lround(st.duration / scene_.sample_interval)) : 0;
+  g.quantum = g.quanta > 0 ? st.duration / static_cast<double>(g.quanta) : scene_.sample_interval;
+  g.sample_every = 1;
+  g.max_chunk = std::max(1L, std::lround(1.0 / g.quantum));  // about one time unit
+  return g;
+}
+
+const Particles& EventEngine::particles(const RunClock& clock) const {
+  const double g = scene_.gravity, L = scene_.base_length;
+  synchronized_.position.resize(n_);
+  synchronized_.velocity.resize(n_);
+  synchronized_.spin = w_;
+  for (int i = 0; i < n_; ++i) {
+    Vec3 r = event::position_at(x_[i], v_[i], t_[i], clock.time, g);
+    r.x -= L * std::floor(r.x / L);
+    r.y -= L * std::floor(r.y / L);
+    synchronized_.position[i] = r;
+    synchronized_.velocity[i] = event::velocity_at(v_[i], t_[i], clock.time, g);
+  }
+  return synchronized_;
+}
+
+double EventEngine::total_energy(const RunClock& clock) const {
+  const double m = scene_.law.mass, inertia = contact::kInertiaFactor * m * radius_ * radius_;
+  const Particles& p = particles(clock);
+  double e = 0;
+  for (int i = 0; i < n_; ++i)
+    e += 0.5 * m * norm2(p.velocity[i]) + 0.5 * inertia * norm2(p.spin[i]) + m * scene_.gravity * p.position[i].z;
+  return e;
+}
+
+collision::IntegratorSettings EventEngine::map_integrator(ContactKind kind) const { return map_settings(scene_, kind); }
+
+std::string EventEngine::integrator() const {
+  std::ostringstream o;
+  o.precision(6);
+  o << "event-driven hard spheres: exact parabolic flights under gravity, each collision applied instantly "
+       "through the collision map (e_n and beta against impact angle; "
+    << map_.provenance() << "); inelastic collapse by the TC model (a collision within t_c = " << tc_pair_
+    << " (pair), " << tc_wall_ << " (wall) of the particle's previous collision is elastic and smooth)";
+  return o.str();
+}
+
+std::string EventEngine::time_step_text() const {
+  std::ostringstream o;
+  o.precision(10);
+  o << "none (event-driven: the stages' steps_per_tc are not used by this engine); stages";
+  for (std::size_t i = 0; i < scene_.stages.size(); ++i) {
+    const StageGrid g = grid(static_cast<int>(i));
+    o << (i ? "; " : " ") << scene_.stages[i].name << ": " << g.quanta << " intervals of " << g.quantum
+      << (scene_.stages[i].sample ? " (sampled)" : "");
+  }
+  return o.str();
+}
+
+void EventEngine::summarize(nlohmann::json& j, double wall_seconds) const {
+  j["collisions"] = collisions();
+  j["pair_collisions"] = pair_collisions_;
+  j["wall_collisions"] = wall_collisions_;
+  j["cell_crossings"] = crossings_;
+  j["events"] = events_;
+  j["tc_model_events"] = tc_model_events_;
+  j["events_per_second"] = wall_seconds > 0 ? static_cast<double>(events_this_process_) / wall_seconds : 0.0;
+  j["collisions_per_second"] = wall_seconds > 0 ? static_cast<double>(collisions_this_process_) / wall_seconds : 0.0;
+  j["collision_map"] = map_.provenance();
+  j["steps_per_tc_note"] = "the stages' steps_per_tc are not used by the event engine (no time step)";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checkpoint
+
+namespace {
+void put_event(checkpoint_io::Writer& w, const event::Event& e) {
+  w.put(e.time);
+  w.put(static_cast<std::uint8_t>(e.type));
+  w.put(e.a);
+  w.put(e.b);
+  w.put(e.count_a);
+  w.put(e.count_b);
+}
+event::Event get_event(checkpoint_io::Reader& r, int n) {
+  event::Event e;
+  r.get(e.time);
+  const auto type = r.get<std::uint8_t>();
+  if (type > static_cast<std::uint8_t>(EventType::sample)) throw std::runtime_error("checkpoint is corrupt (event type)");
+  e.type = static_cast<EventType>(type);
+  r.get(e.a);
+  r.get(e.b);
+  r.get(e.count_a);
+  r.get(e.count_b);
+  if (e.a < event::kNoParticle || e.a >= n || e.b < event::kNoParticle || e.b >= n)
+    throw std::runtime_error("checkpoint is corrupt (event particle)");
+  return e;
+}
+}  // namespace
+
+void EventEngine::write_state(checkpoint_io::Writer& w) const {
+  w.put<std::int32_t>(n_);
+  w.put_vector(x_);
+  w.put_vector(v_);
+  w.put_vector(w_);
+  w.put_vector(t_);
+  w.put_vector(last_collision_);
+  w.put_vector(column_);
+  w.put_vector(slot_);
+  w.put<std::uint64_t>(members_.size());
+  for (const auto& m : members_) w.put_vector(m);
+  w.put_vector(calendar_.counters());
+  w.put<std::uint64_t>(calendar_.entries().size());
+  for (const auto& e : calendar_.entries()) put_event(w, e);
+  for (long c : {pair_collisions_, wall_collisions_, crossings_, tc_model_events_, events_}) w.put(c);
+}
+
+void EventEngine::read_state(checkpoint_io::Reader& r) {
+  n_ = r.get<std::int32_t>();
+  r.get_vector(x_);
+  r.get_vector(v_);
+  r.get_vector(w_);
+  r.get_vector(t_);
+  r.get_vector(last_collision_);
+  r.get_vector(column_);
+  r.get_vector(slot_);
+  const auto n_columns = r.get<std::uint64_t>();
+  if (n_columns != static_cast<std::uint64_t>(columns_) * columns_)
+    throw std::runtime_error("checkpoint is inconsistent with its scene (columns)");
+  members_.resize(n_columns);
+  for (auto& m : members_) r.get_vector(m);
+  std::vector<std::uint64_t> counters;
+  r.get_vector(counters);
+  const auto n_events = r.get<std::uint64_t>();
+  if (n_events > (r.end - r.pos) / 29) throw std::runtime_error("checkpoint is corrupt (events)");
+  std::vector<event::Event> events(n_events);
+  for (auto& e : events) e = get_event(r, n_);
+  for (long* c : {&pair_collisions_, &wall_collisions_, &crossings_, &tc_model_events_, &events_}) r.get(*c);
+  const std::size_t n = static_cast<std::size_t>(n_);
+  std::size_t members = 0;
+  for (const auto& m : members_) {
+    members += m.size();
+    for (int i : m)
+      if (i < 0 || i >= n_) throw std::runtime_error("checkpoint is corrupt (column member)");
+  }
+  if (n_ < 0 || n != static_cast<std::size_t>(scene_.particle_count()) || x_.size() != n || v_.size() != n ||
+      w_.size() != n || t_.size() != n || last_collision_.size() != n || column_.size() != n || slot_.size() != n ||
+      counters.size() != n || members != n)
+    throw std::runtime_error("checkpoint is inconsistent with its scene");
+  for (std::size_t i = 0; i < n; ++i)
+    if (column_[i] < 0 || static_cast<std::size_t>(column_[i]) >= members_.size() || slot_[i] < 0 ||
+        static_cast<std::size_t>(slot_[i]) >= members_[column_[i]].size() ||
+        members_[column_[i]][slot_[i]] != static_cast<std::int32_t>(i))
+      throw std::runtime_error("checkpoint is corrupt (columns)");
+  calendar_.restore(std::move(events), std::move(counters));
+}
+
+}  // namespace stickslip::bulk

@@ -1,0 +1,99 @@
+#pragma once
+// The event-driven engine of the bed (bulk/README.md "Event-driven engine"): hard spheres on exact
+// parabolic flights under gravity, each collision applied instantly through the scene's collision
+// map — e_n(γ), β(γ) of the LSD law from the impact solver (collision/collision_map.hpp) — which
+// is exactly what a binary LSD collision does in the limit k_n → ∞ (frozen normal), where the
+// soft DEM spends almost all of its steps on free flight.
+//
+// Events: pair collisions (relative motion is linear: gravity cancels), collisions with the
+// vibrating bottom wall and the top wall (bulk/event/prediction.hpp), and crossings of the x–y
+// columns that hold the particles (a column is ≥ d wide, so a particle's collision partners are in
+// its own and the 8 neighbouring columns; crossings are linear in time). Every event predicted for
+// a particle is on a calendar (bulk/event/calendar.hpp) stamped with the particle's event counter;
+// a collision bumps the counters of its particles, which makes all their other events stale.
+// Free flight is lazy: a particle's state is brought forward only when it takes part in an event.
+//
+// Inelastic collapse (the TC model of Luding & McNamara): a collision of a particle within t_c
+// (the contact's own duration) of that particle's previous collision is elastic and smooth
+// (e_n = 1, β = −1: no energy is lost, no tangential impulse). Two collisions of one particle
+// within t_c overlap in time in the soft DEM: the binary-collision map does not hold there, and
+// without dissipation the sequence cannot accumulate an infinite number of collisions in finite
+// time. Such collisions are counted (`tc_model_events`) and recorded as not binary.
+#include <cstdint>
+#include <vector>
+
+#include "bulk/engine.hpp"
+#include "bulk/event/calendar.hpp"
+#include "bulk/event/prediction.hpp"
+#include "collision/collision_map.hpp"
+
+namespace stickslip::bulk {
+
+class EventEngine final : public Engine {
+ public:
+  // Starts from `initial`; with nullptr, an empty engine to be filled by read_state. Builds the
+  // collision map of the scene's law (or reads scene.event_table).
+  EventEngine(const Scene& scene, const Particles* initial);
+
+  std::string_view name() const override { return "event"; }
+  std::string integrator() const override;
+  std::string time_step_text() const override;
+  StageGrid grid(int stage) const override;
+  void advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) override;
+  void end_stage() override {}
+  const Particles& particles(const RunClock& clock) const override;
+  double total_energy(const RunClock& clock) const override;
+  collision::IntegratorSettings map_integrator(contact::ContactKind kind) const override;
+  void write_state(checkpoint_io::Writer& w) const override;
+  void read_state(checkpoint_io::Reader& r) override;
+  void summarize(nlohmann::json& summary, double wall_seconds) const override;
+  double work() const override { return static_cast<double>(events_this_process_); }
+  std::string_view work_unit() const override { return "events"; }
+
+  long collisions() const { return pair_collisions_ + wall_collisions_; }
+  long tc_model_events() const { return tc_model_events_; }
+  const collision::CollisionMap& map() const { return map_; }
+
+ private:
+  enum Crossing : std::int32_t { kPlusX = 0, kMinusX = 1, kPlusY = 2, kMinusY = 3 };
+
+  void start(const Particles& initial);
+  void bring_to(int i, double t);
+  int column_of(double x, double y) const;
+  void insert_into_column(int i, int column);
+  void remove_from_column(int i);
+  // Schedules the events of particle i from time `now`: pairs with the particles of its 3 × 3
+  // columns (or of the columns of `only_columns` when given), the walls and the next crossing.
+  void predict(int i, double now, bool pairs_only_new_columns = false, int crossing = -1);
+  void predict_pair_with(int i, int column, double shift_x, double shift_y, double now);
+  void collide_pair(int i, int j, double now, bool sampling, ContactLog& log);
+  void collide_wall(int i, int wall, double now, bool sampling, ContactLog& log);
+  void cross(int i, double now);
+  bool collapse_guard(int i, double now, double window) const;
+  void record(int i, int j, const Vec3& normal, const collision::BodyState& pre, const collision::BodyState& post,
+              contact::ContactKind kind, collision::Regime regime, bool binary, double now, ContactLog& log) const;
+
+  Scene scene_;
+  collision::CollisionMap map_;
+  event::VibratingWall wall_;
+  double radius_ = 0.5, tc_pair_ = 0.0, tc_wall_ = 0.0;
+  int columns_ = 0;          // per side
+  double column_width_ = 0;  // L / columns_ ≥ d
+
+  // Per particle: the state at its own time t_ (lazy free flight), spin, column, last collision.
+  int n_ = 0;
+  std::vector<Vec3> x_, v_, w_;
+  std::vector<double> t_;
+  std::vector<double> last_collision_;
+  std::vector<std::int32_t> column_, slot_;
+  std::vector<std::vector<std::int32_t>> members_;  // particles of each column
+  event::EventCalendar calendar_;
+
+  long pair_collisions_ = 0, wall_collisions_ = 0, crossings_ = 0, tc_model_events_ = 0;
+  long events_ = 0;  // processed (not stale), in the whole run
+  long events_this_process_ = 0, collisions_this_process_ = 0;
+
+  mutable Particles synchronized_;  // the state at the clock's time, for samples and outputs
+};
+
+}  // namespace stickslip::bulk

@@ -1,0 +1,147 @@
+// The event-driven engine of the bed (bulk/event_engine.hpp): conservation laws, closed-form
+// bouncers, inelastic collapse, restart, and agreement with the soft DEM on a small scene.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bulk/bed.hpp"
+#include "bulk/event_engine.hpp"
+#include "bulk/sampler.hpp"
+
+namespace stickslip::bulk {
+namespace {
+
+long first_difference(const std::string& a, const std::string& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (a[i] != b[i]) return static_cast<long>(i);
+  return a.size() == b.size() ? -1 : static_cast<long>(n);
+}
+
+// 72 spheres on a 6 d × 6 d base (Nd² = 2), one sampled stage.
+Scene event_scene(double mu, double e_n, double amplitude, double duration) {
+  Scene s = default_scene();
+  s.engine = EngineKind::event;
+  s.number_density = 2.0;
+  s.base_length = 6.0;
+  s.amplitude = amplitude;
+  s.law.mu = mu;
+  s.law.e_n = e_n;
+  s.top_wall_height = 200.0;
+  s.initial_spacing = 1.2;
+  s.stages = {Stage{"run", duration, 100.0, true}};
+  s.sample_interval = 0.05;
+  s.blocks = 4;
+  return s;
+}
+
+// Smooth elastic spheres (e_n = 1, μ = 0: the map is e_n = 1, β = −1) on a fixed wall: every
+// collision conserves energy, and flights are exact parabolas, so the total energy (kinetic +
+// gravitational) is conserved to round-off.
+TEST(EventEngine, ElasticSmoothBedOnAFixedWallConservesEnergyToRoundOff) {
+  Scene s = event_scene(0.0, 1.0, 0.0, 50.0);
+  s.frequency = 0.0;
+  s.initial_speed = 3.0;  // U_0 = 0, so the initial rms speed is 3 √(gd)
+  Bed bed(s);
+  const double e0 = bed.total_energy();
+  bed.run({}, {});
+  const auto& engine = dynamic_cast<const EventEngine&>(bed.engine());
+  EXPECT_GT(engine.collisions(), 1000);
+  // Collisions of the TC model (within t_c of a particle's previous one: ~1% of them in the dense
+  // layer near the wall) are elastic and smooth as well.
+  EXPECT_LT(engine.tc_model_events(), engine.collisions() / 20);
+  EXPECT_LT(std::abs(bed.total_energy() - e0), 1e-10 * std::abs(e0));
+}
+
+// Every recorded pair collision conserves linear momentum and angular momentum about the contact
+// point exactly (up to round-off): m(Δv_i + Δv_j) = 0 and −m d n̂ × Δv_i + I(Δω_i + Δω_j) = 0.
+TEST(EventEngine, PairCollisionsConserveLinearAndAngularMomentum) {
+  Scene s = event_scene(0.5, 0.9, 0.5, 5.0);
+  s.law.kappa = 0.75;
+  Bed bed(s);
+  bed.run({}, {});
+  const double m = s.law.mass, d = s.law.diameter, inertia = contact::kInertiaFactor * m * 0.25 * d * d;
+  long pairs = 0;
+  for (const auto& r : bed.contact_records()) {
+    if (r.j < 0) continue;
+    ++pairs;
+    const Vec3 dvi = r.post.v_i - r.pre.v_i, dvj = r.post.v_j - r.pre.v_j;
+    const Vec3 dwi = r.post.omega_i - r.pre.omega_i, dwj = r.post.omega_j - r.pre.omega_j;
+    const double scale = norm(r.pre.v_i) + norm(r.pre.v_j) + d * (norm(r.pre.omega_i) + norm(r.pre.omega_j));
+    EXPECT_LT(norm(m * (dvi + dvj)), 1e-13 * m * scale);
+    EXPECT_LT(norm(-m * d * cross(r.normal, dvi) + inertia * (dwi + dwj)), 1e-13 * m * d * scale);
+    // The map's outcome is what was applied: e_n and β measured from pre/post are the map's.
+    if (r.binary) {
+      const auto p = dynamic_cast<const EventEngine&>(bed.engine()).map().at(contact::ContactKind::pair,
+                                                                             r.impact_angle_deg);
+      EXPECT_NEAR(r.e_n, p.e_n, 1e-9);
+      if (r.impact_angle_deg > 1e-3) EXPECT_NEAR(r.beta, p.beta, 1e-8);
+    }
+  }
+  EXPECT_GT(pairs, 100);
+}
+
+// A smooth sphere dropped on a fixed plate (e_n = e, μ = 0) from rest at height z_0: bounce k is
+// at t_k = t_1 + (2 e v_1/g)(1 − e^(k−1))/(1 − e), v_1 = √(2 g (z_0 − R)), t_1 = v_1/g — the
+// inelastic collapse of the bouncing ball at t_∞ = t_1 + 2 e v_1/(g(1 − e)). The engine follows the
+// closed form bounce by bounce until an interval 2 e^(k−1) v_1/g falls below t_c; from that bounce
+// on the TC model makes the bounces elastic (no collapse: the run ends, tc_model_events counted).
+TEST(EventEngine, BouncingBallFollowsTheClosedFormUntilTheTcModelTakesOver) {
+  Scene s = event_scene(0.0, 0.5, 0.0, 0.0);
+  s.base_length = 4.0;
+  s.number_density = 1.0 / 16.0;  // N = 1
+  s.frequency = 0.0;
+  s.initial_speed = 0.0;
+  s.initial_spacing = 1.5;
+  s.law.k_n = 1e4;  // t_c(wall) ≈ 0.031: the TC model takes over after a few bounces
+  s.stages = {Stage{"drop", 10.0, 100.0, true}};
+  s.sample_interval = 0.01;
+  Bed bed(s);
+  ASSERT_EQ(bed.position().size(), 1u);
+  const double z0 = bed.position()[0].z, e = 0.5, g = 1.0;
+  const double v1 = std::sqrt(2.0 * g * (z0 - 0.5)), t1 = v1 / g;
+  bed.run({}, {});
+  const double tc_wall = contact::timescales(s.law, contact::ContactKind::wall).contact_duration(s.law.end_rule);
+  int first_tc = 2;
+  while (2.0 * std::pow(e, first_tc - 1) * v1 / g >= tc_wall) ++first_tc;
+  int k = 0;
+  for (const auto& r : bed.contact_records()) {
+    ++k;
+    if (!r.binary) break;
+    const double expected = t1 + (2.0 * e * v1 / g) * (1.0 - std::pow(e, k - 1)) / (1.0 - e);
+    EXPECT_NEAR(r.t_start, expected, 1e-12 * expected) << "bounce " << k;
+    EXPECT_NEAR(r.e_n, e, 1e-12);
+  }
+  EXPECT_EQ(k, first_tc) << "the first elastic bounce";
+  const auto& engine = dynamic_cast<const EventEngine&>(bed.engine());
+  EXPECT_GT(engine.tc_model_events(), 100);
+  EXPECT_GE(bed.position()[0].z, 0.5 - 1e-12);  // never through the wall
+}
+
+// Same seed → same state; run to T versus run to T/2, checkpoint, restore, run to T: bitwise equal.
+TEST(EventEngine, RestartContinuesBitwiseIdentically) {
+  Scene s = event_scene(0.5, 0.9, 0.5, 3.0);
+  s.stages = {Stage{"equilibrate", 1.5, 10.0, false}, Stage{"sample", 1.5, 10.0, true}};
+  Bed full(s), again(s);
+  full.run({}, {});
+  again.run({}, {});
+  EXPECT_EQ(first_difference(full.serialize(), again.serialize()), -1);
+  Bed first(s);
+  EXPECT_FALSE(first.run({}, {}, 2.1));
+  Bed resumed = Bed::deserialize(first.serialize());
+  EXPECT_TRUE(resumed.run({}, {}));
+  EXPECT_GT(full.contact_records().size(), 50u);
+  EXPECT_EQ(first_difference(full.serialize(), resumed.serialize()), -1);
+}
+
+TEST(EventEngine, CorruptCheckpointIsRefused) {
+  Bed bed(event_scene(0.5, 0.9, 0.5, 0.5));
+  bed.run({}, {});
+  std::string bytes = bed.serialize();
+  bytes[bytes.size() / 3] ^= 0x20;
+  EXPECT_THROW(Bed::deserialize(bytes), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
