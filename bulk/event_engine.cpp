@@ -153,8 +153,15 @@ void EventEngine::predict(int i, double now, bool pairs_only_new_columns, int cr
     const double g = scene_.gravity;
     const double z = event::position_at(x_[i], v_[i], t_[i], now, g).z;
     const double vz = event::velocity_at(v_[i], t_[i], now, g).z;
-    calendar_.schedule(event::predict_bottom_wall(z, vz, now, kNever, radius_, g, wall_).time, EventType::bottom_wall,
-                       i);
+    // The bottom wall's prediction (~0.4 µs) is made when the particle falls into the wall's reach,
+    // z < R + max z_w: most flights end in a pair collision before that.
+    const double above = z - (radius_ + wall_.highest());
+    if (above > 0.0) {
+      const double denominator = -vz + std::sqrt(vz * vz + 2.0 * g * above);  // τ = 2·above/denominator
+      if (denominator > 0.0) calendar_.schedule(now + 2.0 * above / denominator, EventType::wall_zone, i);
+    } else {
+      calendar_.schedule(event::predict_bottom_wall(z, vz, now, kNever, radius_, g, wall_).time, EventType::bottom_wall, i);
+    }
     calendar_.schedule(event::predict_top_wall(z, vz, now, radius_, g, scene_.top_wall_height), EventType::top_wall, i);
   } else {
     // After a crossing only the row or column of columns that entered the 3 × 3 neighbourhood is new.
@@ -299,6 +306,13 @@ void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sa
       case EventType::bottom_wall: collide_wall(e.a, kBottomWall, e.time, sampling, log); break;
       case EventType::top_wall: collide_wall(e.a, kTopWall, e.time, sampling, log); break;
       case EventType::cell_crossing: cross(e.a, e.time); break;
+      case EventType::wall_zone: {
+        const Vec3 r = event::position_at(x_[e.a], v_[e.a], t_[e.a], e.time, scene_.gravity);
+        const Vec3 v = event::velocity_at(v_[e.a], t_[e.a], e.time, scene_.gravity);
+        calendar_.schedule(event::predict_bottom_wall(r.z, v.z, e.time, kNever, radius_, scene_.gravity, wall_).time,
+                           EventType::bottom_wall, e.a);
+        break;
+      }
       case EventType::sample: break;
     }
     ++events_;

@@ -15,7 +15,8 @@
 namespace stickslip::bulk::event {
 
 // Simultaneous events are processed in this order (the enumerator order).
-enum class EventType : std::uint8_t { pair_collision, bottom_wall, top_wall, cell_crossing, sample };
+// wall_zone: a particle falls into the reach of the bottom wall (its full prediction follows).
+enum class EventType : std::uint8_t { pair_collision, bottom_wall, top_wall, cell_crossing, wall_zone, sample };
 
 inline constexpr std::int32_t kNoParticle = -1;
 

@@ -206,15 +206,6 @@ double piece_contact(const BottomGap& gap, bool convex, double m, double p, cons
 
 }  // namespace
 
-Vec3 position_at(const Vec3& r_p, const Vec3& v_p, double t_p, double t, double gravity) {
-  const double tau = t - t_p;
-  return {r_p.x + v_p.x * tau, r_p.y + v_p.y * tau, r_p.z + tau * (v_p.z - 0.5 * gravity * tau)};
-}
-
-Vec3 velocity_at(const Vec3& v_p, double t_p, double t, double gravity) {
-  return {v_p.x, v_p.y, v_p.z - gravity * (t - t_p)};
-}
-
 FreeFlight advance(const FreeFlight& p, double t, double gravity) {
   return {position_at(p, t, gravity), velocity_at(p, t, gravity), t};
 }
@@ -342,16 +333,6 @@ double predict_top_wall(double z0, double vz, double t0, double radius, double g
   const double disc = vz * vz - 2.0 * gravity * gap;
   if (!(disc > 0.0)) return kNever;
   return t0 + 2.0 * gap / (vz + std::sqrt(disc));
-}
-
-double predict_pair(const Vec3& r_ij, const Vec3& v_ij, double t0, double diameter) {
-  const double b = dot(r_ij, v_ij);
-  if (!(b < 0.0)) return kNever;
-  const double c = norm2(r_ij) - diameter * diameter;
-  if (c <= 0.0) return t0;
-  const double disc = b * b - norm2(v_ij) * c;
-  if (!(disc > 0.0)) return kNever;
-  return t0 + c / (-b + std::sqrt(disc));
 }
 
 double predict_pair(const FreeFlight& i, const FreeFlight& j, double t_now, double diameter, double gravity,

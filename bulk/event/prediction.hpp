@@ -21,6 +21,7 @@
 //    bits give the same answer); near a graze the decision can only be wrong where |min gap| is at
 //    the round-off of the gap, and there the approach speed is O(√(round-off)), so either decision
 //    changes the trajectory by that much.
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -40,9 +41,14 @@ struct FreeFlight {
 };
 
 // r(t) = r_p + v_p (t − t_p) − ½ g (t − t_p)² ẑ  (exact free flight, any sign of t − t_p).
-Vec3 position_at(const Vec3& r_p, const Vec3& v_p, double t_p, double t, double gravity);
+inline Vec3 position_at(const Vec3& r_p, const Vec3& v_p, double t_p, double t, double gravity) {
+  const double tau = t - t_p;
+  return {r_p.x + v_p.x * tau, r_p.y + v_p.y * tau, r_p.z + tau * (v_p.z - 0.5 * gravity * tau)};
+}
 // v(t) = v_p − g (t − t_p) ẑ.
-Vec3 velocity_at(const Vec3& v_p, double t_p, double t, double gravity);
+inline Vec3 velocity_at(const Vec3& v_p, double t_p, double t, double gravity) {
+  return {v_p.x, v_p.y, v_p.z - gravity * (t - t_p)};
+}
 inline Vec3 position_at(const FreeFlight& p, double t, double gravity) { return position_at(p.r, p.v, p.t, t, gravity); }
 inline Vec3 velocity_at(const FreeFlight& p, double t, double gravity) { return velocity_at(p.v, p.t, t, gravity); }
 // The state carried to time t (position_at and velocity_at together).
@@ -146,7 +152,15 @@ double predict_top_wall(double z0, double vz, double t0, double radius, double g
 // c ≤ 0 and b < 0: overlap from round-off that approaches, returns t0; c > 0: contact iff
 // b² − a c > 0, at τ = c/(−b + √(b² − a c)) (the smaller root without cancellation).
 // kNever otherwise (separating, just collided, or a tangential miss).
-double predict_pair(const Vec3& r_ij, const Vec3& v_ij, double t0, double diameter);
+inline double predict_pair(const Vec3& r_ij, const Vec3& v_ij, double t0, double diameter) {
+  const double b = dot(r_ij, v_ij);
+  if (!(b < 0.0)) return kNever;
+  const double c = norm2(r_ij) - diameter * diameter;
+  if (c <= 0.0) return t0;
+  const double disc = b * b - norm2(v_ij) * c;
+  if (!(disc > 0.0)) return kNever;
+  return t0 + c / (-b + std::sqrt(disc));
+}
 // The same from two states at their own times, brought to t_now, with the minimum image in x, y.
 double predict_pair(const FreeFlight& i, const FreeFlight& j, double t_now, double diameter, double gravity,
                     double box_x, double box_y);
