@@ -18,7 +18,6 @@ if(STICKSLIP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_package(GSL 2.7 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -3,7 +3,7 @@
 # Idempotent: does nothing (and needs no network) when all are present.
 set -euo pipefail
 packages=(cmake g++ make git
-          libeigen3-dev libsundials-dev libgsl-dev libbenchmark-dev libgtest-dev
+          libsundials-dev libgsl-dev libbenchmark-dev libgtest-dev
           libcli11-dev nlohmann-json3-dev libomp-dev python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
