@@ -5,26 +5,26 @@
 
 #include "collision/impact.hpp"
 #include "collision/table.hpp"
+#include "common/provenance.hpp"
 
 namespace stickslip::app {
 
-// The command line as typed, recorded in every output.
-struct Invocation {
-  std::string command_line;
-};
+// The command line and code version recorded in every output (common/provenance.hpp).
+// Transitional name still used by bed_command.cpp.
+using Invocation = Provenance;
 
 // `stickslip impact`: one impact, JSON on stdout.
-int run_impact(const Invocation& inv, const collision::ImpactSetup& setup, const collision::IntegratorSettings& settings);
+int run_impact(const Provenance& inv, const collision::ImpactSetup& setup, const collision::IntegratorSettings& settings);
 
 // `stickslip table`: a sweep written as CSV (and the regime boundaries as a second CSV).
-int run_table(const Invocation& inv, const collision::TableGrid& grid, const std::string& out_path,
+int run_table(const Provenance& inv, const collision::TableGrid& grid, const std::string& out_path,
               const std::string& boundaries_path);
 
 // `stickslip precision`: error against run time on hard cases; DIR/precision.csv and .png.
-int run_precision(const Invocation& inv, const std::string& out_dir, bool plot);
+int run_precision(const Provenance& inv, const std::string& out_dir, bool plot);
 
 // `stickslip` with no subcommand: the built-in default job, a small e_n, β table for the paper's κ.
-int run_default(const Invocation& inv);
+int run_default(const Provenance& inv);
 
 // `stickslip bed`: the vibrated-bed DEM (bed_command.cpp, bulk/README.md).
 struct BedOptions {
@@ -38,6 +38,6 @@ struct BedOptions {
   bool no_plots = false;
   bool quiet = false;
 };
-int run_bed(const Invocation& inv, const BedOptions& options);
+int run_bed(const Provenance& inv, const BedOptions& options);
 
 }  // namespace stickslip::app

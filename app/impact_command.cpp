@@ -8,18 +8,18 @@
 
 namespace stickslip::app {
 
-int run_impact(const Invocation& inv, const collision::ImpactSetup& setup, const collision::IntegratorSettings& settings) {
+int run_impact(const Provenance& inv, const collision::ImpactSetup& setup, const collision::IntegratorSettings& settings) {
   const auto result = collision::solve_impact(setup, settings);
   nlohmann::json j = collision::to_json(result);
-  j["code_version"] = kVersion;
+  j["code_version"] = inv.version;
   j["command"] = inv.command_line;
   std::cout << j.dump(2) << '\n';
   return 0;
 }
 
-int run_default(const Invocation& inv) {
+int run_default(const Provenance& inv) {
   using namespace collision;
-  std::printf("# stickslip %s — default job: one pair impact per row, reference integrator (exact to ~1e-12)\n", kVersion);
+  std::printf("# stickslip %s — default job: one pair impact per row, reference integrator (exact to ~1e-12)\n", inv.version.c_str());
   std::printf("# command: %s\n", inv.command_line.c_str());
   std::printf("# mu = 0.5, e_n target = 0.95, overlap end rule, gamma_t = 0, solid spheres, frozen normal\n");
   std::printf("# %8s %9s %10s %10s %10s %8s  %s\n", "kappa", "angle", "e_n", "beta", "walton", "slide", "regime");

@@ -1,26 +1,12 @@
 // stickslip: LSD contact mechanics of granular spheres. Subcommands: impact, (table, bed later).
 #include <CLI/CLI.hpp>
 #include <iostream>
-#include <sstream>
 
 #include "app/commands.hpp"
 #include "contact/lsd_parameters.hpp"
 #include "stickslip/version.hpp"
 
 namespace {
-
-std::string join_command(int argc, char** argv) {
-  std::ostringstream s;
-  for (int i = 0; i < argc; ++i) {
-    if (i) s << ' ';
-    const std::string a = argv[i];
-    if (a.find_first_of(" \t\"'$") != std::string::npos)
-      s << '\'' << a << '\'';
-    else
-      s << a;
-  }
-  return s.str();
-}
 
 // Options of the LSD law shared by the subcommands.
 struct LawOptions {
@@ -57,7 +43,7 @@ int main(int argc, char** argv) {
   CLI::App app{"stickslip — linear spring–dashpot contact mechanics of granular spheres.\n"
                "Without a subcommand: the default job (a small e_n, beta table for the paper's kappa)."};
   app.set_version_flag("--version", std::string(kVersion));
-  const app::Invocation inv{join_command(argc, argv)};
+  const Provenance inv = provenance_of(argc, argv);
 
   // impact
   auto* impact = app.add_subcommand("impact", "one binary impact; prints a JSON object");

@@ -83,7 +83,7 @@ Point measure(const Case& c, const ImpactResult& ref, IntegratorSettings is, int
 }
 }  // namespace
 
-int run_precision(const Invocation& inv, const std::string& out_dir, bool plot) {
+int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) {
   if (out_dir.empty()) throw contact::ParameterError("out", "(missing)", "a directory");
   std::filesystem::create_directories(out_dir);
   const double onset = gross_sliding_onset(2.0 / 7.0, 0.5);
@@ -111,7 +111,7 @@ int run_precision(const Invocation& inv, const std::string& out_dir, bool plot) 
   }
   const auto csv = std::filesystem::path(out_dir) / "precision.csv";
   write_atomically(csv, [&](std::ostream& o) {
-    o << "# stickslip precision report\n# code_version: " << kVersion << "\n# command: " << inv.command_line << "\n";
+    o << "# stickslip precision report\n# code_version: " << inv.version << "\n# command: " << inv.command_line << "\n";
     o << "# reference: event-located closed-form solver (error ~1e-12); e_n target 0.95, overlap rule, pair, gamma_t = 0\n";
     o << "# verlet: errors over " << phases << " first-touch phases (mean, max) and of the phase-mean beta; cvode: one run\n";
     o << "# seconds_per_impact: wall time on this machine (noisy, shared); rhs_per_impact: contact-law evaluations\n";

@@ -9,7 +9,7 @@
 
 namespace stickslip::app {
 
-int run_table(const Invocation& inv, const collision::TableGrid& grid, const std::string& out_path,
+int run_table(const Provenance& inv, const collision::TableGrid& grid, const std::string& out_path,
               const std::string& boundaries_path) {
   collision::validate(grid);
   if (out_path.empty()) throw contact::ParameterError("out", "(missing)", "a CSV file path");
@@ -27,10 +27,9 @@ int run_table(const Invocation& inv, const collision::TableGrid& grid, const std
     last_decile = decile;
   };
   const auto table = collision::compute_table(grid, progress);
-  const collision::TableMetadata meta{inv.command_line, kVersion};
-  write_atomically(out_path, [&](std::ostream& o) { collision::write_table_csv(o, table, meta); });
+  write_atomically(out_path, [&](std::ostream& o) { collision::write_table_csv(o, table, inv); });
   if (!boundaries_path.empty())
-    write_atomically(boundaries_path, [&](std::ostream& o) { collision::write_series_csv(o, table, meta); });
+    write_atomically(boundaries_path, [&](std::ostream& o) { collision::write_series_csv(o, table, inv); });
   std::fprintf(stderr, "stickslip table: %zu rows, %ld impacts in %.2f s -> %s\n", table.rows.size(), table.impacts,
                table.wall_seconds, out_path.c_str());
   return 0;

@@ -200,11 +200,11 @@ Table compute_table(const TableGrid& grid, const Progress& progress) {
 }
 
 namespace {
-void write_metadata(std::ostream& out, const Table& t, const TableMetadata& meta, const char* what) {
+void write_metadata(std::ostream& out, const Table& t, const Provenance& meta, const char* what) {
   const auto& g = t.grid;
   out << "# stickslip " << what << "\n";
   out << "# code_version: " << meta.version << "\n";
-  out << "# command: " << meta.command << "\n";
+  out << "# command: " << meta.command_line << "\n";
   out << "# integrator: " << to_string(g.integrator.integrator);
   if (g.integrator.integrator == Integrator::verlet)
     out << " steps_per_tc=" << g.integrator.steps_per_tc << " phases=" << g.verlet_phases
@@ -225,7 +225,7 @@ void write_metadata(std::ostream& out, const Table& t, const TableMetadata& meta
 }
 }  // namespace
 
-void write_table_csv(std::ostream& out, const Table& t, const TableMetadata& meta) {
+void write_table_csv(std::ostream& out, const Table& t, const Provenance& meta) {
   write_metadata(out, t, meta, "beta table");
   out << "kappa,mu,e_n_target,end_rule,contact,angle_deg,e_n,beta,e_n_phase_std,beta_phase_std,regime,"
          "sliding_fraction,contact_duration_over_tc\n";
@@ -240,7 +240,7 @@ void write_table_csv(std::ostream& out, const Table& t, const TableMetadata& met
   }
 }
 
-void write_series_csv(std::ostream& out, const Table& t, const TableMetadata& meta) {
+void write_series_csv(std::ostream& out, const Table& t, const Provenance& meta) {
   write_metadata(out, t, meta, "regime boundaries");
   out << "kappa,mu,e_n_target,end_rule,contact,gross_sliding_fraction,sticking_fraction,regimes,boundaries_deg\n";
   char buf[256];

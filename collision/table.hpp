@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "collision/impact.hpp"
+#include "common/provenance.hpp"
 
 namespace stickslip::collision {
 
@@ -71,13 +72,9 @@ struct Table {
 using Progress = std::function<void(long, long)>;
 Table compute_table(const TableGrid& grid, const Progress& progress = {});
 
-// Metadata recorded in every table file.
-struct TableMetadata {
-  std::string command;
-  std::string version;
-};
-void write_table_csv(std::ostream& out, const Table& t, const TableMetadata& meta);
-void write_series_csv(std::ostream& out, const Table& t, const TableMetadata& meta);
+// Both files record the command and code version in their header.
+void write_table_csv(std::ostream& out, const Table& t, const Provenance& meta);
+void write_series_csv(std::ostream& out, const Table& t, const Provenance& meta);
 
 // The paper's grid (issue "shipped tables"): κ ∈ {2/7, 0.67, 3/4, 0.95}, μ ∈ {0, …, 10},
 // e_n ∈ {0.85, 0.9, 0.95, 1}, γ every 0.5° from 0.5° to 89.5°, pair and wall, overlap rule.

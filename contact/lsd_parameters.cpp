@@ -2,25 +2,12 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 namespace stickslip::contact {
 
 namespace {
-std::string format_value(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+std::string format_value(double v) { return ParameterError::format(v); }
 }  // namespace
-
-ParameterError::ParameterError(std::string name, double value, std::string allowed)
-    : ParameterError(std::move(name), format_value(value), std::move(allowed)) {}
-
-ParameterError::ParameterError(std::string name, std::string value, std::string allowed)
-    : std::invalid_argument("parameter " + name + " = " + value + " is out of range; allowed: " + allowed),
-      name_(std::move(name)) {}
 
 std::string_view to_string(EndRule r) { return r == EndRule::overlap ? "overlap" : "force"; }
 std::string_view to_string(DampingInput d) {

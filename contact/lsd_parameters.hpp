@@ -1,9 +1,10 @@
 #pragma once
 // Parameters of the linear spring–dashpot (LSD) law and the per-contact coefficients
 // derived from them (DESIGN.md "LSD law"). Equal solid spheres, I = m d²/10.
-#include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "common/parameter_error.hpp"
 
 namespace stickslip::contact {
 
@@ -27,16 +28,8 @@ std::string_view to_string(ContactKind k);
 EndRule end_rule_from_string(std::string_view s);          // throws ParameterError
 ContactKind contact_kind_from_string(std::string_view s);  // throws ParameterError
 
-// A bad parameter: names it, its value and the allowed range.
-class ParameterError : public std::invalid_argument {
- public:
-  ParameterError(std::string name, double value, std::string allowed);
-  ParameterError(std::string name, std::string value, std::string allowed);
-  const std::string& name() const { return name_; }
-
- private:
-  std::string name_;
-};
+// The one refusal type of the code base (common/parameter_error.hpp), under its old name.
+using ParameterError = stickslip::ParameterError;
 
 struct LsdParameters {
   double k_n = 1.0e8;                 // normal stiffness [m g / d]
