@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 #include <vector>
 
 #include "app/commands.hpp"
@@ -128,9 +127,7 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) 
   std::fprintf(stderr, "precision: wrote %s\n", csv.string().c_str());
   if (plot) {
     const auto png = std::filesystem::path(out_dir) / "precision.png";
-    std::ostringstream args;
-    args << '\'' << csv.string() << "' '" << png.string() << '\'';
-    run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_precision.py", args.str(), "stickslip precision");
+    run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_precision.py", {csv.string(), png.string()}, "stickslip precision");
   }
   return 0;
 }

@@ -268,7 +268,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
 }
 
 bool write_plots(const std::string& dir) {
-  return run_plot_script(std::string(STICKSLIP_BULK_DIR) + "/plot_profiles.py", "'" + dir + "'", "stickslip bed");
+  return run_plot_script(std::string(STICKSLIP_BULK_DIR) + "/plot_profiles.py", {dir}, "stickslip bed");
 }
 
 void write_checkpoint(const std::string& dir, const Bed& bed) {

@@ -1,21 +1,55 @@
-// Running a matplotlib plot script: the first python3 that can import matplotlib (the one on PATH,
-// then Debian's /usr/bin/python3, which python3-matplotlib installs into).
+// Running external programs (the matplotlib plot scripts): always with an argument vector through
+// posix_spawnp, never through a shell, so no character of a path can be taken as shell syntax.
 #pragma once
-#include <cstdlib>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
 #include <iostream>
 #include <string>
+#include <vector>
+
+extern char** environ;
 
 namespace stickslip {
 
-// Runs `python3 SCRIPT ARGS` (ARGS already quoted); false, with a warning naming `who`, if no
-// python3 with matplotlib is found or the script fails.
-inline bool run_plot_script(const std::string& script, const std::string& args, const char* who) {
+// Runs argv[0] (looked up on PATH) with the arguments exactly as given and waits for it. Returns its
+// exit status, 128 + signal if it was killed, or -1 if it could not be started. `silent` sends its
+// stdout and stderr to /dev/null.
+inline int run_program(const std::vector<std::string>& args, bool silent = false) {
+  if (args.empty()) return -1;
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (silent) {
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+// Runs `python3 SCRIPT ARGS...` with the first python3 that can import matplotlib (the one on PATH,
+// then Debian's /usr/bin/python3, which python3-matplotlib installs into). False, with a warning
+// naming `who`, if there is none or the script fails.
+inline bool run_plot_script(const std::string& script, const std::vector<std::string>& args, const char* who) {
   for (const char* python : {"python3", "/usr/bin/python3"}) {
-    const std::string probe = std::string(python) + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) != 0) continue;
-    const std::string cmd = std::string(python) + " '" + script + "' " + args;
-    if (std::system(cmd.c_str()) == 0) return true;
-    std::cerr << who << ": warning: the plot script failed (" << cmd << "); no PNG plot\n";
+    if (run_program({python, "-c", "import matplotlib"}, /*silent=*/true) != 0) continue;
+    std::vector<std::string> command{python, script};
+    command.insert(command.end(), args.begin(), args.end());
+    if (run_program(command) == 0) return true;
+    std::cerr << who << ": warning: the plot script " << script << " failed; no PNG plot\n";
     return false;
   }
   std::cerr << who << ": warning: python3 with matplotlib not found; no PNG plot (install python3-matplotlib)\n";

@@ -40,3 +40,13 @@ add_test(NAME table_cli_refuses_bad_friction_and_writes_nothing
 add_test(NAME impact_cli_refuses_verlet_above_stability_limit
          COMMAND sh -c "\"$0\" impact --integrator verlet --steps-per-tc 1.5 >\"$1.out\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'steps_per_tc' \"$1.err\" && test ! -s \"$1.out\""
                  $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/impact_unstable)
+
+# tests/app: the stickslip executable driven as a user would (cli_runner.hpp: argument vector, exit
+# code, stdout, stderr, files left behind).
+add_executable(test_app app/test_plot.cpp)
+target_link_libraries(test_app PRIVATE stickslip_collision GTest::gtest_main)
+target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_app PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"
+                           STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/app_tmp")
+add_dependencies(test_app stickslip)
+gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
