@@ -2,7 +2,7 @@
 // A refused input: names the parameter, shows its value and says what is accepted. Every layer
 // (contact law, impact solver, tables, scenes, the CLI) throws this one type; the CLI turns it into
 // exit code 2.
-#include <sstream>
+#include <charconv>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -25,11 +25,11 @@ class ParameterError : public std::invalid_argument {
   // The same refusal under the name the user typed (e.g. "law." + "mu" in a scene).
   ParameterError renamed(std::string name) const { return {kind_, std::move(name), value_, requirement_}; }
 
+  // The shortest text that reads back as v (1e-09, not 1.0000000000000001e-09).
   static std::string format(double v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
   }
 
  private:
