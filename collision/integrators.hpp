@@ -11,5 +11,7 @@ void integrate_cvode(ImpactResult& r);      // cvode.cpp: SUNDIALS CVODE with ro
 
 // Smallest steps_per_tc for which velocity Verlet is stable on this contact (ω_max dt < 2).
 double verlet_min_steps_per_tc(const ImpactSetup& s);
+// Throws ParameterError (steps_per_tc) when settings ask velocity Verlet for an unstable step.
+void validate_verlet_stability(const ImpactSetup& s, const IntegratorSettings& settings);
 
 }  // namespace stickslip::collision

@@ -1,5 +1,7 @@
 #include "collision/table.hpp"
 
+#include "collision/integrators.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -7,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <numbers>
 #include <ostream>
 
@@ -44,10 +47,22 @@ void validate(const TableGrid& g) {
   nonempty("contact", g.contacts.size());
   if (g.verlet_phases < 1 || g.verlet_phases > 4096)
     throw ParameterError("phases", g.verlet_phases, "[1, 4096]");
-  if (!std::isfinite(g.refine_step_deg) || g.refine_step_deg < 0)
-    throw ParameterError("refine_step", g.refine_step_deg, ">= 0 degrees (0 disables)");
-  if (!std::isfinite(g.refine_window_deg) || g.refine_window_deg < 0)
-    throw ParameterError("refine_window", g.refine_window_deg, ">= 0 degrees");
+  if (!std::isfinite(g.refine_window_deg) || g.refine_window_deg < 0 || g.refine_window_deg > 90)
+    throw ParameterError("refine_window", g.refine_window_deg, "[0, 90] degrees");
+  const double finest = std::max(kMinRefineStepDeg, g.refine_window_deg / kMaxRefinePerBoundary);
+  if (!std::isfinite(g.refine_step_deg) || g.refine_step_deg < 0 ||
+      (g.refine_step_deg > 0 && (g.refine_step_deg < finest || g.refine_step_deg > 90)))
+    throw ParameterError("refine_step", g.refine_step_deg,
+                         "0 (no refinement) or [" + ParameterError::format(finest) +
+                             ", 90] degrees (at most 1e4 angles per boundary, none finer than 1e-9)");
+  if (g.angles_deg.size() > kMaxTableAngles)
+    throw ParameterError("angles", std::to_string(g.angles_deg.size()) + " angles",
+                         "at most " + std::to_string(kMaxTableAngles));
+  const double series = double(g.kappa.size()) * g.mu.size() * g.e_n.size() * g.end_rules.size() * g.contacts.size();
+  if (series * g.angles_deg.size() > kMaxTableRows)
+    throw ParameterError("grid", ParameterError::format(series) + " series x " + std::to_string(g.angles_deg.size()) +
+                                     " angles",
+                         "at most 1e7 rows (split the table)");
   // Each law and angle is checked by the impact solver's own validation before any work starts.
   ImpactSetup probe;
   probe.law.gamma_t_ratio = g.gamma_t_ratio;
@@ -58,6 +73,31 @@ void validate(const TableGrid& g) {
   for (double e : g.e_n) { probe.law.e_n = e; contact::validate(probe.law); }
   for (double a : g.angles_deg) { probe.angle_deg = a; validate(probe); }
   validate(g.integrator);
+  // Velocity Verlet's stability limit depends on the series (κ, μ, e_n, end rule, contact): checked
+  // for each here, so that no impact of the sweep is refused in the middle of it.
+  if (g.integrator.integrator == Integrator::verlet)
+    for (auto rule : g.end_rules)
+      for (auto c : g.contacts)
+        for (double k : g.kappa)
+          for (double m : g.mu)
+            for (double e : g.e_n) {
+              ImpactSetup s;
+              s.law.kappa = k, s.law.mu = m, s.law.e_n = e, s.law.end_rule = rule, s.contact = c;
+              s.law.gamma_t_ratio = g.gamma_t_ratio, s.law.k_n = g.k_n;
+              validate_verlet_stability(s, g.integrator);
+            }
+}
+
+std::vector<double> angle_range(double start, double stop, double step) {
+  if (!std::isfinite(start) || start < 0 || start >= 90) throw ParameterError("angle_range start", start, "[0, 90) degrees");
+  if (!std::isfinite(stop) || stop < start || stop >= 90)
+    throw ParameterError("angle_range stop", stop, "[start, 90) degrees");
+  if (!std::isfinite(step) || step <= 0 || (stop - start) / step + 1 > double(kMaxTableAngles))
+    throw ParameterError("angle_range step", step,
+                         "> 0 with at most " + std::to_string(kMaxTableAngles) + " angles from start to stop");
+  std::vector<double> a;
+  for (double x = start; x <= stop + 1e-9; x += step) a.push_back(x);
+  return a;
 }
 
 namespace {
@@ -183,15 +223,28 @@ Table compute_table(const TableGrid& grid, const Progress& progress) {
   std::vector<std::vector<TableRow>> rows(keys.size());
   std::atomic<long> done{0}, impacts{0};
   std::sort(t.grid.angles_deg.begin(), t.grid.angles_deg.end());
+  // An exception must not leave an OpenMP region (that aborts the program): the first one is kept,
+  // the remaining series are skipped, and it is rethrown after the region.
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    t.series[i] = summarise(t.grid, keys[i], t.grid.angles_deg);
-    long n = 0;
-    for (double a : refined_angles(t.grid, t.series[i])) rows[i].push_back(row_for(t.grid, keys[i], t.series[i], a, n));
-    impacts += n;
-    const long d = ++done;
-    if (progress && omp_get_thread_num() == 0 && d < static_cast<long>(keys.size())) progress(d, static_cast<long>(keys.size()));
+    if (failed.load()) continue;
+    try {
+      t.series[i] = summarise(t.grid, keys[i], t.grid.angles_deg);
+      long n = 0;
+      for (double a : refined_angles(t.grid, t.series[i])) rows[i].push_back(row_for(t.grid, keys[i], t.series[i], a, n));
+      impacts += n;
+      const long d = ++done;
+      if (progress && omp_get_thread_num() == 0 && d < static_cast<long>(keys.size()))
+        progress(d, static_cast<long>(keys.size()));
+    } catch (...) {
+#pragma omp critical(stickslip_table_failure)
+      if (!failure) failure = std::current_exception();
+      failed = true;
+    }
   }
+  if (failure) std::rethrow_exception(failure);
   if (progress) progress(static_cast<long>(keys.size()), static_cast<long>(keys.size()));
   for (auto& r : rows) t.rows.insert(t.rows.end(), r.begin(), r.end());
   t.impacts = impacts;

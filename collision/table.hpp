@@ -32,7 +32,17 @@ struct TableGrid {
   AngleDistribution distribution = AngleDistribution::flux;
 };
 
-void validate(const TableGrid& g);  // throws contact::ParameterError
+// Bounds that keep every table finite in time and memory (refused by name beyond them).
+inline constexpr std::size_t kMaxTableAngles = 100000;     // angles of one series before refinement
+inline constexpr double kMaxTableRows = 1e7;               // series × angles (≈ 1 GB of rows)
+inline constexpr double kMaxRefinePerBoundary = 10000;     // refine_window / refine_step
+inline constexpr double kMinRefineStepDeg = 1e-9;          // the boundaries' own bisection tolerance
+
+void validate(const TableGrid& g);  // throws ParameterError
+
+// start, start + step, … ≤ stop (degrees), refused by name unless 0 ≤ start ≤ stop < 90, step > 0 and
+// at most kMaxTableAngles angles.
+std::vector<double> angle_range(double start, double stop, double step);
 
 // One table row: one parameter set and angle. For verlet the outcome is the mean over phases
 // of the first touch within a step, with the standard deviation over phases.

@@ -17,13 +17,18 @@ double verlet_min_steps_per_tc(const ImpactSetup& s) {
   return ts.contact_duration(s.law.end_rule) * omega_max / 2.0;
 }
 
-void integrate_verlet(ImpactResult& r) {
-  const ImpactSetup& s = r.setup;
+void validate_verlet_stability(const ImpactSetup& s, const IntegratorSettings& settings) {
+  if (settings.integrator != Integrator::verlet) return;
   const double n_min = verlet_min_steps_per_tc(s);
-  if (r.settings.steps_per_tc <= n_min)
-    throw contact::ParameterError("steps_per_tc", r.settings.steps_per_tc,
+  if (settings.steps_per_tc <= n_min)
+    throw contact::ParameterError("steps_per_tc", settings.steps_per_tc,
                                   "> " + std::to_string(n_min) +
                                       " (explicit stability limit of velocity Verlet, omega_max dt < 2)");
+}
+
+void integrate_verlet(ImpactResult& r) {
+  const ImpactSetup& s = r.setup;
+  validate_verlet_stability(s, r.settings);
   const auto c = contact::coefficients(s.law, s.contact);
   const bool pair = s.contact == ContactKind::pair;
   const double m = s.law.mass, R = 0.5 * s.law.diameter;

@@ -136,4 +136,62 @@ TEST(Table, BadGridIsRefusedBeforeAnyWork) {
   EXPECT_THROW(compute_table(g), contact::ParameterError);
 }
 
+// Expects f() to throw ParameterError naming `name`.
+template <class F>
+void expect_refused(F&& f, const std::string& name) {
+  try {
+    f();
+    ADD_FAILURE() << "no ParameterError for " << name;
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.name(), name) << e.what();
+  }
+}
+
+TEST(Table, UnboundedGridsAreRefusedByName) {
+  expect_refused([] { angle_range(0, INFINITY, 1); }, "angle_range stop");
+  expect_refused([] { angle_range(1, 2, 1e-17); }, "angle_range step");
+  expect_refused([] { angle_range(1, 2, NAN); }, "angle_range step");
+  expect_refused([] { angle_range(-1, 2, 1); }, "angle_range start");
+  EXPECT_EQ(angle_range(0.5, 89.5, 0.5).size(), 179u);
+  EXPECT_EQ(angle_range(0, 89.99999, 89.99999 / (kMaxTableAngles - 1)).size(), kMaxTableAngles);
+  auto g = small_grid();
+  g.refine_window_deg = 1e308;
+  expect_refused([&] { compute_table(g); }, "refine_window");
+  g = small_grid();
+  g.refine_step_deg = 1e-9;  // 5e8 angles in the default ±0.5° window
+  expect_refused([&] { compute_table(g); }, "refine_step");
+  g.refine_window_deg = 0;
+  g.refine_step_deg = 1e-300;  // would add nothing, but by 1e-300 steps
+  expect_refused([&] { compute_table(g); }, "refine_step");
+  g = small_grid();
+  g.kappa.assign(1000, 0.5);
+  g.mu.assign(100, 0.5);
+  expect_refused([&] { compute_table(g); }, "grid");
+}
+
+TEST(Table, UnstableVerletStepIsRefusedBeforeTheSweep) {
+  auto g = small_grid();
+  g.kappa = {0.75};
+  g.integrator.integrator = Integrator::verlet;
+  g.integrator.steps_per_tc = 1.5;  // impact refuses it: omega_t dt > 2 for kappa = 0.75
+  long calls = 0;
+  try {
+    compute_table(g, [&](long, long) { ++calls; });
+    ADD_FAILURE() << "unstable step accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.name(), "steps_per_tc");
+    EXPECT_NE(std::string(e.what()).find("stability"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(calls, 0);
+}
+
+// An exception inside the OpenMP sweep used to abort the program (exit 134); it must reach the caller.
+TEST(Table, FailureInsideTheSweepReachesTheCaller) {
+  auto g = small_grid();
+  g.e_n = {1e-9};  // verlet's rebound at e_n = 1e-9 does not end within its step budget
+  g.angles_deg = {30};
+  g.integrator.integrator = Integrator::verlet;
+  EXPECT_THROW(compute_table(g), std::runtime_error);
+}
+
 }  // namespace
