@@ -1,5 +1,7 @@
 #pragma once
-// The stickslip subcommands, each a plain function of its options (CLI parsing lives in main.cpp).
+// The stickslip subcommands. Each file registers its own options on the command line (add_*) and
+// runs as a plain function of them (run_*); main.cpp only dispatches.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -7,26 +9,39 @@
 #include "collision/table.hpp"
 #include "common/provenance.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace stickslip::app {
 
 // The command line and code version recorded in every output (common/provenance.hpp).
 // Transitional name still used by bed_command.cpp.
 using Invocation = Provenance;
 
-// `stickslip impact`: one impact, JSON on stdout.
+// A registered subcommand: its node of the command line and what to run once it was parsed.
+struct Subcommand {
+  CLI::App* cli = nullptr;
+  std::function<int(const Provenance&)> run;
+};
+
+// `stickslip impact`: one impact, JSON on stdout (impact_command.cpp).
+Subcommand add_impact(CLI::App& app);
 int run_impact(const Provenance& inv, const collision::ImpactSetup& setup, const collision::IntegratorSettings& settings);
 
-// `stickslip table`: a sweep written as CSV (and the regime boundaries as a second CSV).
+// `stickslip table`: a sweep written as CSV and the regime boundaries as a second CSV (table_command.cpp).
+Subcommand add_table(CLI::App& app);
 int run_table(const Provenance& inv, const collision::TableGrid& grid, const std::string& out_path,
               const std::string& boundaries_path);
 
 // `stickslip precision`: error against run time on hard cases; DIR/precision.csv and .png.
+Subcommand add_precision(CLI::App& app);
 int run_precision(const Provenance& inv, const std::string& out_dir, bool plot);
 
 // `stickslip` with no subcommand: the built-in default job, a small e_n, β table for the paper's κ.
 int run_default(const Provenance& inv);
 
-// `stickslip bed`: the vibrated-bed DEM (bed_command.cpp, bulk/README.md).
+// `stickslip bed`: the vibrated-bed DEM (options: bed_options.cpp; run: bed_command.cpp; bulk/README.md).
 struct BedOptions {
   std::string scene_file;                // --scene
   std::string out_dir;                   // --out (default bed_out, or the restart directory)
@@ -37,7 +52,9 @@ struct BedOptions {
   std::string export_lammps;             // --export-lammps FILE
   bool no_plots = false;
   bool quiet = false;
+  bool force = false;                    // --force: replace the outputs of another run in --out
 };
-int run_bed(const Provenance& inv, const BedOptions& options);
+Subcommand add_bed(CLI::App& app);
+int run_bed(const Invocation& inv, const BedOptions& options);
 
 }  // namespace stickslip::app

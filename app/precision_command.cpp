@@ -1,18 +1,20 @@
 // `stickslip precision`: error against wall time per impact for verlet (N = 10 … 1e5 steps per t_c,
 // averaged over first-touch phases) and cvode (Adams, BDF; rtol 1e-3 … 1e-12), on hard cases,
 // against the reference solver.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
+#include <sstream>
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/output_file.hpp"
+#include "common/atomic_file.hpp"
 #include "common/plot.hpp"
-#include "stickslip/version.hpp"
 
 namespace stickslip::app {
 
@@ -82,9 +84,26 @@ Point measure(const Case& c, const ImpactResult& ref, IntegratorSettings is, int
 }
 }  // namespace
 
+Subcommand add_precision(CLI::App& app) {
+  struct Options {
+    std::string out = "bench/precision";
+    bool no_plots = false;
+  };
+  auto* precision = app.add_subcommand("precision", "error against run time of verlet and cvode on hard cases");
+  auto o = std::make_shared<Options>();
+  precision->add_option("--out", o->out, "output directory")->capture_default_str();
+  precision->add_flag("--no-plots,--no-plot", o->no_plots, "skip the PNG (needs python3-matplotlib)");
+  return {precision, [o](const Provenance& inv) { return run_precision(inv, o->out, !o->no_plots); }};
+}
+
 int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) {
-  if (out_dir.empty()) throw contact::ParameterError("out", "(missing)", "a directory");
+  // The destination is checked before the (minutes long) measurement.
+  if (out_dir.empty()) throw ParameterError("--out", "\"\"", "a directory");
+  std::error_code ec;
+  if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
+    throw ParameterError("--out", out_dir, "a directory (this is a file)");
   std::filesystem::create_directories(out_dir);
+  require_writable_file("--out", std::filesystem::path(out_dir) / "precision.csv");
   const double onset = gross_sliding_onset(2.0 / 7.0, 0.5);
   const std::vector<Case> cases{{"kappa0.75_mu10_gamma1", make(0.75, 10, 1)},
                                 {"kappa2/7_mu0.5_gamma_onset_of_gross_sliding", make(2.0 / 7.0, 0.5, onset)},
@@ -109,7 +128,8 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) 
       }
   }
   const auto csv = std::filesystem::path(out_dir) / "precision.csv";
-  write_atomically(csv, [&](std::ostream& o) {
+  std::ostringstream o;
+  {
     o << "# stickslip precision report\n# code_version: " << inv.version << "\n# command: " << inv.command_line << "\n";
     o << "# reference: event-located closed-form solver (error ~1e-12); e_n target 0.95, overlap rule, pair, gamma_t = 0\n";
     o << "# verlet: errors over " << phases << " first-touch phases (mean, max) and of the phase-mean beta; cvode: one run\n";
@@ -123,7 +143,8 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) 
                     p.seconds_per_impact, p.rhs_per_impact);
       o << buf;
     }
-  });
+  }
+  write_file_atomic(csv, o.str());
   std::fprintf(stderr, "precision: wrote %s\n", csv.string().c_str());
   if (plot) {
     const auto png = std::filesystem::path(out_dir) / "precision.png";

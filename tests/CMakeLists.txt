@@ -30,21 +30,10 @@ add_test(NAME bed_cli_restart_is_bitwise_identical
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bulk/restart_cli.sh $<TARGET_FILE:stickslip>
                  ${CMAKE_CURRENT_SOURCE_DIR}/bulk/small_scene.json ${CMAKE_CURRENT_BINARY_DIR}/bed_restart_cli)
 
-# impact and table: bad input is refused by name, exit code 2, nothing written.
-add_test(NAME impact_cli_refuses_bad_restitution
-         COMMAND sh -c "\"$0\" impact --kappa 0.5 --mu 1 --en 1.5 --angle 5 >\"$1.out\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'e_n = 1.5' \"$1.err\" && test ! -s \"$1.out\""
-                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/impact_bad_en)
-add_test(NAME table_cli_refuses_bad_friction_and_writes_nothing
-         COMMAND sh -c "rm -f \"$1.csv\"; \"$0\" table --kappa 0.5 --mu -1 --en 0.9 --angles 5 --out \"$1.csv\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'mu' \"$1.err\" && test ! -e \"$1.csv\""
-                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/table_bad_mu)
-add_test(NAME impact_cli_refuses_verlet_above_stability_limit
-         COMMAND sh -c "\"$0\" impact --integrator verlet --steps-per-tc 1.5 >\"$1.out\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'steps_per_tc' \"$1.err\" && test ! -s \"$1.out\""
-                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/impact_unstable)
-
 # tests/app: the stickslip executable driven as a user would (cli_runner.hpp: argument vector, exit
 # code, stdout, stderr, files left behind).
-add_executable(test_app app/test_plot.cpp)
-target_link_libraries(test_app PRIVATE stickslip_collision GTest::gtest_main)
+add_executable(test_app app/test_plot.cpp app/test_impact_cli.cpp app/test_table_cli.cpp app/test_main_cli.cpp)
+target_link_libraries(test_app PRIVATE stickslip_collision nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_app PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"
                            STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/app_tmp")

@@ -1,0 +1,28 @@
+// `stickslip bed`: its command-line options (the run itself is bed_command.cpp).
+#include <CLI/CLI.hpp>
+#include <memory>
+
+#include "app/commands.hpp"
+
+namespace stickslip::app {
+
+Subcommand add_bed(CLI::App& app) {
+  auto* bed = app.add_subcommand("bed", "vibrated-bed DEM (bulk/README.md): writes DIR/summary.json, profiles.csv, "
+                                        "contacts.csv and PNG plots");
+  auto o = std::make_shared<BedOptions>();
+  bed->add_option("--scene", o->scene_file, "scene file (JSON); default: the built-in paper scene "
+                                            "(= bulk/scenes/default.json)");
+  bed->add_option("--out", o->out_dir, "output directory (default bed_out, or the --restart directory)");
+  bed->add_option("--time", o->time, "total simulated time; scales every stage of the plan");
+  bed->add_option("--set", o->settings, "override a scene key: key=value (e.g. law.mu=10, stages.1.duration=5)");
+  bed->add_option("--restart", o->restart_dir, "continue from DIR/checkpoint.bin (bitwise-identically)");
+  bed->add_option("--stop-at", o->stop_at, "checkpoint and stop at this simulated time");
+  bed->add_option("--export-lammps", o->export_lammps, "write the scene as a LAMMPS input deck FILE "
+                                                       "(+ FILE.data) and exit");
+  bed->add_flag("--no-plots,--no-plot", o->no_plots, "do not make the PNG plots");
+  bed->add_flag("--quiet", o->quiet, "no progress bar");
+  bed->add_flag("--force", o->force, "replace the outputs of another run in the --out directory");
+  return {bed, [o](const Provenance& inv) { return run_bed(inv, *o); }};
+}
+
+}  // namespace stickslip::app
