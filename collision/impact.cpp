@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "collision/integrators.hpp"
 
@@ -44,7 +45,21 @@ void validate(const ImpactSetup& s) {
     throw ParameterError("angle", s.angle_deg, "[0, 90) degrees");
   if (!std::isfinite(s.speed) || s.speed <= 0) throw ParameterError("speed", s.speed, "finite, > 0");
   for (const Vec3* w : {&s.spin_i, &s.spin_j})
-    if (!isfinite(*w)) throw ParameterError("spin", "non-finite", "finite components");
+    if (!isfinite(*w) || !isfinite((1.0 / s.speed) * *w))
+      throw ParameterError("spin", "non-finite", "finite components, and finite relative to --speed");
+  // The reference solver (also behind every table's regime map and the head-on limit) resolves the
+  // fastest of the normal and tangential motions; beyond this it would run for minutes or forever.
+  const double samples = reference_samples_per_contact(s);
+  if (!(samples <= kMaxReferenceSamples)) {
+    const bool damping = s.law.gamma_t_ratio > 0 &&
+                         reference_samples_per_contact([&] { auto u = s; u.law.gamma_t_ratio = 0; return u; }()) <=
+                             kMaxReferenceSamples;
+    const std::string why = "at most 1e7 reference samples per contact (here " + ParameterError::format(samples) +
+                            "): the tangential " + (damping ? "damping" : "stiffness") +
+                            " is too large against the normal frequency";
+    if (damping) throw ParameterError("gamma_t_ratio", s.law.gamma_t_ratio, why);
+    throw ParameterError("kappa", s.law.kappa, why);
+  }
 }
 
 void validate(const IntegratorSettings& s) {
@@ -179,9 +194,50 @@ void measure_outcome(ImpactResult& r) {
                           I_hat / (1 + I_hat) * 0.5 * reduced * (1 - r.beta * r.beta) * norm2(g);
 }
 
+namespace {
+ImpactResult solve_at_reference_scale(const ImpactSetup& setup, const IntegratorSettings& settings);
+}
+
+// In the small-overlap limit the impact is scale-free: with times in units of t_c ∝ 1/√k_n and
+// velocities in units of |G|, the outcome depends only on κ, μ, ζ, γ_t/γ_n, the end rule and the
+// spins d ω/|G|. Every impact is therefore solved at k_n = 1e8, |G| = 1 (the tables' own scale, far
+// from overflow and underflow) and its times and velocities are scaled back, so that
+// --speed 1e-170 or --kn 1e308 give the β of the defaults instead of −1 or NaN.
 ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& settings) {
   validate(setup);
   validate(settings);
+  constexpr double kReferenceKn = 1e8;
+  const double time_scale = std::sqrt(kReferenceKn) / std::sqrt(setup.law.k_n);  // t = time_scale · t_ref
+  const double v_scale = setup.speed;
+  ImpactSetup ref = setup;
+  ref.law.k_n = kReferenceKn;
+  ref.speed = 1.0;
+  ref.spin_i = (1.0 / v_scale) * setup.spin_i;
+  ref.spin_j = (1.0 / v_scale) * setup.spin_j;
+  ref.law.gamma_n = setup.law.gamma_n * time_scale;  // ζ = γ_n/(2ω_0) unchanged
+  if (time_scale == 1.0 && v_scale == 1.0) ref = setup;
+  ImpactResult r = solve_at_reference_scale(ref, settings);
+  r.setup = setup;
+  for (BodyState* b : {&r.pre, &r.post}) {
+    b->v_i = v_scale * b->v_i;
+    b->v_j = v_scale * b->v_j;
+    b->omega_i = v_scale * b->omega_i;
+    b->omega_j = v_scale * b->omega_j;
+  }
+  for (auto& p : r.phases) {
+    p.t_start *= time_scale;
+    p.t_end *= time_scale;
+  }
+  for (double* t : {&r.contact_duration, &r.nominal_tc, &r.repulsive_end, &r.max_compression_time,
+                    &r.slip_reversal_time})
+    *t *= time_scale;
+  if (!std::isfinite(r.e_n) || !std::isfinite(r.beta))
+    throw std::runtime_error("the impact gave a non-finite e_n or beta (a solver failure, please report the command)");
+  return r;
+}
+
+namespace {
+ImpactResult solve_at_reference_scale(const ImpactSetup& setup, const IntegratorSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   ImpactResult r;
   r.setup = setup;
@@ -203,18 +259,17 @@ ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& se
   r.sliding_fraction = r.contact_duration > 0 ? sliding / r.contact_duration : 0.0;
   r.regime = classify_regime(r);
   measure_outcome(r);
-  if (setup.angle_deg == 0.0 && setup.law.mu > 0.0) {
-    // Head-on: β = 0/0. Report its limit γ → 0+ (the tangential problem is continuous in γ there;
-    // the error of evaluating at 1e-7° is O(1e-9)), with that run's regime and sliding fraction.
-    ImpactSetup tiny = setup;
-    tiny.angle_deg = 1e-7;
-    const ImpactResult limit = solve_impact(tiny, settings);
-    r.beta = limit.beta;
-    r.beta_limit_angle_deg = tiny.angle_deg;
-    r.regime = limit.regime;
+  if (setup.angle_deg < kSmallestResolvedAngleDeg && setup.law.mu > 0.0) {
+    // Head-on β is 0/0, and below 1e-7° the slide around t* is too short to locate (1e-12° gave
+    // 0.99964, 1e-300° gave −1): report the closed-form limit γ → 0+, in which the contact sticks
+    // but for an instant at t*. |β(γ) − β₀| = O(tan γ/μ), below 1e-8 for μ ≥ 0.01 here.
+    r.beta = beta_small_angle_limit(setup);
+    r.beta_limit_angle_deg = kSmallestResolvedAngleDeg;
+    r.regime = Regime::sticking;
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
+}  // namespace
 
 }  // namespace stickslip::collision

@@ -65,8 +65,8 @@ struct ImpactResult {
   ImpactSetup setup;
   IntegratorSettings settings;
   double e_n = 0.0;
-  double beta = 0.0;                      // at γ = 0 exactly: the limit γ → 0+ (see beta_limit_angle_deg)
-  double beta_limit_angle_deg = 0.0;      // > 0: β was evaluated at this angle, standing for γ → 0+
+  double beta = 0.0;                      // below beta_limit_angle_deg: the closed-form limit γ → 0+
+  double beta_limit_angle_deg = 0.0;      // > 0: γ was below this angle and β is its limit γ → 0+
   Regime regime = Regime::gross_sliding;
   double sliding_fraction = 0.0;          // fraction of contact time with the Coulomb cap active
   double contact_duration = 0.0;

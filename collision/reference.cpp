@@ -46,6 +46,17 @@ struct Oscillator {
   }
   void advance(double x0, double v0, double tau, double& x, double& v) const {
     double c, s;
+    if (kind < 0) {
+      // Overdamped: e^{−aτ}cosh(w_d τ) and e^{−aτ}sinh(w_d τ)/w_d from the two decay rates
+      // a ∓ w_d (a − w_d = w²/(a + w_d) without cancellation), so that neither e^{−aτ} underflows
+      // nor cosh overflows when aτ ≫ 1 (γ_t/γ_n = 5e3 made β NaN).
+      const double slow = std::exp(-(w2 / (a + wd)) * tau), fast = std::exp(-(a + wd) * tau);
+      c = 0.5 * (slow + fast);
+      s = wd > 0 ? 0.5 * (slow - fast) / wd : tau * slow;
+      x = x0 * c + (v0 + a * x0) * s;
+      v = v0 * c - (w2 * x0 + a * v0) * s;
+      return;
+    }
     basis(tau, c, s);
     const double e = std::exp(-a * tau);
     x = e * (x0 * c + (v0 + a * x0) * s);
@@ -107,6 +118,43 @@ double first_crossing(F&& f, double t0, double t1, double h, long& evals) {
 }
 
 }  // namespace
+
+double beta_small_angle_limit(const ImpactSetup& su) {
+  // As γ → 0+ the tangential force, O(γ), stays below the O(1) cap μ|F_n| except where the cap
+  // vanishes, at t*: the slide there lasts O(γ) and only puts the history onto the (zero) cap,
+  // ξ = −c_t s/k_t. So s is the free damped tangential oscillation from (ξ, s) = (0, s₀) over
+  // [0, t*], the reset, and (overlap rule) again over [t*, t_c]; β₀ = −s(t_end)/s₀. For γ_t = 0:
+  // β₀ = −cos(ω_t t*) cos(ω_t (t_c − t*)) (overlap rule), −cos(ω_t t*) (force rule).
+  const auto c = contact::coefficients(su.law, su.contact);
+  const auto ts = contact::timescales(su.law, su.contact);
+  const double m_t = c.effective_mass * contact::kInertiaFactor / (1.0 + contact::kInertiaFactor);
+  const double c_t = c.effective_mass * c.gamma_t;
+  const Oscillator stick(c_t / (2.0 * m_t), std::sqrt(c.k_t / m_t));
+  const double t_star = contact::force_rule_phase(ts.damping_ratio) / ts.omega_d;
+  const double t_c = std::numbers::pi / ts.omega_d;
+  double xi = 0.0, s = 1.0;
+  stick.advance(0.0, 1.0, t_star, xi, s);
+  if (su.law.end_rule == contact::EndRule::overlap && t_star < t_c) {
+    xi = -c_t * s / c.k_t;
+    stick.advance(xi, s, t_c - t_star, xi, s);
+  }
+  return -s;
+}
+
+double reference_samples_per_contact(const ImpactSetup& su) {
+  // integrate_reference samples each smooth piece at 1/96 of the shorter of the normal and the
+  // tangential period (or decay time). In units of ω_0, so that no k_n overflows.
+  const double I_hat = contact::kInertiaFactor;
+  const double m_eff = su.contact == contact::ContactKind::pair ? 0.5 * su.law.mass : su.law.mass;
+  const double zeta = su.law.damping_input == contact::DampingInput::restitution
+                          ? contact::damping_ratio_for_restitution(su.law.e_n)
+                          : su.law.gamma_n * std::sqrt(m_eff) / (2.0 * std::sqrt(su.law.k_n));
+  const double wd = std::sqrt(1.0 - zeta * zeta);                       // ω_d/ω_0
+  const double a_t = su.law.gamma_t_ratio * 2.0 * zeta * (1.0 + I_hat) / (2.0 * I_hat);  // c_t/(2 m_t ω_0)
+  const double w_t2 = su.law.kappa * (1.0 + I_hat) / I_hat;            // (ω_t/ω_0)²
+  const double w_fast = std::sqrt(std::abs(w_t2 - a_t * a_t));
+  return 96.0 / (2.0 * std::numbers::pi) * (std::numbers::pi / wd) * std::max(wd, w_fast);
+}
 
 void integrate_reference(ImpactResult& r) {
   const ImpactSetup& su = r.setup;

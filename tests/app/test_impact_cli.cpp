@@ -55,4 +55,21 @@ TEST(ImpactCli, RefusesASecondSubcommand) {
   expect_refused(run_stickslip({"impact", "table", "--angle", "5"}), "table");
 }
 
+// Each of these printed e_n or β = null (or a wrong β) with exit 0, or hung.
+TEST(ImpactCli, ExtremeInputsGiveNumbersOrARefusalNeverNull) {
+  const std::vector<std::vector<std::string>> computed{
+      {"--gamma-t-ratio", "5e3"}, {"--gamma-t-ratio", "1e4"}, {"--angle", "1e-12"}, {"--angle", "1e-300"},
+      {"--speed", "1e-170"},      {"--speed", "1e155"},       {"--kn", "1e308"}};
+  for (const auto& extra : computed) {
+    std::vector<std::string> args{"impact"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_stickslip(args);
+    ASSERT_EQ(r.exit_code, 0) << extra[0] << " " << extra[1] << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.at("beta").is_number() && j.at("e_n").is_number()) << extra[0] << " " << extra[1];
+  }
+  expect_refused(run_stickslip({"impact", "--kappa", "1e308"}), "kappa = 1e+308");
+  expect_refused(run_stickslip({"impact", "--gamma-t-ratio", "1e308"}), "gamma_t_ratio = 1e+308");
+}
+
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "collision/impact.hpp"
 #include "collision/integrators.hpp"
@@ -129,6 +130,100 @@ TEST(Extremes, NonFiniteInputIsRefused) {
   s.law.k_n = inf;
   EXPECT_THROW(solve_impact(s, {}), contact::ParameterError);
   EXPECT_THROW(solve_impact(base(), verlet(nan)), contact::ParameterError);
+}
+
+// γ → 0+ with γ_t = 0, overlap rule: the contact sticks but for an instant at t*, where the vanishing
+// cap resets the spring, so β₀ = −cos(ω_t t*) cos(ω_t (t_c − t*)) (README: 0.998948 for κ = 2/7,
+// −0.3192 for κ = 3/4 at e_n = 0.95). Angles 1e-12° … 1e-300° used to give 0.99964, 0.9999999, −1.
+TEST(Extremes, SmallAnglesReportTheClosedFormLimit) {
+  for (const auto& [kappa, mu, documented] : {std::tuple{2.0 / 7, 0.5, 0.998948}, std::tuple{0.75, 10.0, -0.3192}}) {
+    const auto ts = contact::timescales(base(kappa, mu).law, contact::ContactKind::pair);
+    const double w_t = ts.omega_t_over_omega_0 * ts.omega_0;
+    const double t_star = ts.contact_duration_force, t_c = ts.contact_duration_overlap;
+    const double beta0 = -std::cos(w_t * t_star) * std::cos(w_t * (t_c - t_star));
+    EXPECT_NEAR(beta0, documented, 0.5e-4 * std::abs(documented) + 5e-7);
+    for (double angle : {0.0, 1e-8, 1e-12, 1e-14, 1e-20, 1e-300}) {
+      const auto r = solve_impact(base(kappa, mu, 0.95, angle), {});
+      EXPECT_NEAR(r.beta, beta0, 1e-12) << kappa << " at " << angle;
+      EXPECT_GT(r.beta_limit_angle_deg, angle);
+      EXPECT_NEAR(r.e_n, 0.95, 1e-12);
+    }
+    // ... and it is the limit of the resolved solver: |β(γ) − β₀| shrinks with γ.
+    const double d3 = std::abs(solve_impact(base(kappa, mu, 0.95, 1e-3), {}).beta - beta0);
+    const double d5 = std::abs(solve_impact(base(kappa, mu, 0.95, 1e-5), {}).beta - beta0);
+    EXPECT_LT(d5, 1e-7) << kappa;
+    EXPECT_LT(d3, 1e-5) << kappa;
+  }
+  // With a tangential dashpot and under the force rule the limit has no simple cosine form; it is
+  // still the resolved solver's limit.
+  for (auto rule : {contact::EndRule::overlap, contact::EndRule::force}) {
+    auto s = base(0.75, 10, 0.95, 0.0);
+    s.law.gamma_t_ratio = 1.0;
+    s.law.end_rule = rule;
+    const double beta0 = solve_impact(s, {}).beta;
+    s.angle_deg = 1e-5;
+    EXPECT_NEAR(solve_impact(s, {}).beta, beta0, 1e-7);
+  }
+}
+
+// A strongly overdamped tangential dashpot: e^{−aτ} cosh(w_d τ) was 0 · inf = NaN (β = null).
+TEST(Extremes, OverdampedTangentialDashpotAgreesWithCvode) {
+  IntegratorSettings bdf;
+  bdf.integrator = Integrator::cvode_bdf;
+  for (double ratio : {5e3, 1e4, 1e5}) {
+    auto s = base(2.0 / 7, 0.5, 0.95, 30);
+    s.law.gamma_t_ratio = ratio;
+    const auto ref = solve_impact(s, {});
+    ASSERT_TRUE(std::isfinite(ref.beta)) << ratio;
+    EXPECT_NEAR(ref.beta, solve_impact(s, bdf).beta, 1e-8) << ratio;
+    EXPECT_NEAR(ref.e_n, 0.95, 1e-12);
+  }
+}
+
+// The outcome depends on neither |G| nor k_n: at the ends of the double range it is the default's
+// (--speed 1e-170 gave −1, --speed 1e155 and --kn 1e308 gave null); times scale as 1/√k_n.
+TEST(Extremes, OutcomeIsScaleFreeOverTheWholeDoubleRange) {
+  const auto ref = solve_impact(base(2.0 / 7, 0.5, 0.95, 30), {});
+  for (double speed : {1e-170, 1e-300, 1e155, 1e300}) {
+    auto s = base(2.0 / 7, 0.5, 0.95, 30);
+    s.speed = speed;
+    const auto r = solve_impact(s, {});
+    EXPECT_NEAR(r.beta, ref.beta, 1e-13) << speed;
+    EXPECT_NEAR(r.e_n, ref.e_n, 1e-13) << speed;
+    EXPECT_NEAR(r.post.v_i.x / speed, ref.post.v_i.x, 1e-13) << speed;
+  }
+  for (double k_n : {1e-300, 1e308}) {
+    auto s = base(2.0 / 7, 0.5, 0.95, 30);
+    s.law.k_n = k_n;
+    const auto r = solve_impact(s, {});
+    EXPECT_NEAR(r.beta, ref.beta, 1e-13) << k_n;
+    EXPECT_NEAR(r.contact_duration / ref.contact_duration, std::sqrt(1e8) / std::sqrt(k_n), 1e-13 * std::sqrt(1e8) / std::sqrt(k_n));
+    for (auto integ : {Integrator::cvode_bdf, Integrator::verlet}) {
+      IntegratorSettings is;
+      is.integrator = integ;
+      auto s1 = s;
+      s1.law.k_n = 1e8;
+      EXPECT_NEAR(solve_impact(s, is).beta, solve_impact(s1, is).beta, 1e-12) << k_n;
+    }
+  }
+}
+
+// κ = 1e308 and γ_t/γ_n = 1e308 hung (the reference samples the fastest tangential motion).
+TEST(Extremes, UnresolvableTangentialRatesAreRefusedByName) {
+  for (auto [kappa, ratio, name] : {std::tuple{1e308, 0.0, "kappa"}, std::tuple{1e12, 0.0, "kappa"},
+                                    std::tuple{0.75, 1e308, "gamma_t_ratio"}, std::tuple{0.75, 1e7, "gamma_t_ratio"}}) {
+    auto s = base(kappa);
+    s.law.gamma_t_ratio = ratio;
+    try {
+      solve_impact(s, {});
+      ADD_FAILURE() << name << " accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.name(), name) << e.what();
+      EXPECT_NE(std::string(e.what()).find("samples per contact"), std::string::npos) << e.what();
+    }
+  }
+  auto s = base(1e4);  // far beyond real materials, still resolved
+  EXPECT_TRUE(std::isfinite(solve_impact(s, {}).beta));
 }
 
 }  // namespace
