@@ -1,11 +1,14 @@
 #include "bulk/scene.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <type_traits>
 
 namespace stickslip::bulk {
 
@@ -70,16 +73,30 @@ contact::DampingInput damping_input_from_string(const std::string& s) {
   throw ParameterError("law.damping_input", s, "restitution | gamma_per_unit_mass");
 }
 
-// Reads j[key] into out with a clear error for a wrong type.
+// Reads j[key] into out, as strictly as --set: nlohmann's get<> would truncate 10.5 to an int and
+// wrap −5 to a huge unsigned.
 template <class T>
 void read(const json& j, const char* key, T& out, const std::string& prefix = "") {
   const auto it = j.find(key);
   if (it == j.end()) return;
-  try {
-    out = it->template get<T>();
-  } catch (const json::exception&) {
-    throw ParameterError(prefix + key, it->dump(), "a value of the documented type (see bulk/README.md)");
+  const auto refuse = [&](const char* what) { throw ParameterError(prefix + key, it->dump(), what); };
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!it->is_boolean()) refuse("true | false");
+  } else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>) {
+    if (!it->is_number_unsigned() && !(it->is_number_integer() && it->template get<std::int64_t>() >= 0))
+      refuse("a non-negative integer");
+  } else if constexpr (std::is_integral_v<T>) {
+    if (!it->is_number_integer()) refuse("an integer");
+    if (it->is_number_unsigned() && it->template get<std::uint64_t>() > std::uint64_t(INT64_MAX))
+      refuse("an integer in range");
+    const auto v = it->template get<std::int64_t>();
+    if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) refuse("an integer in range");
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!it->is_number()) refuse("a number");
+  } else {
+    if (!it->is_string()) refuse("a string");
   }
+  out = it->template get<T>();
 }
 
 void reject_unknown(const json& j, const json& known, const std::string& prefix) {
@@ -157,7 +174,11 @@ Scene scene_from_json(const json& j) {
     read(l, "gamma_t_ratio", s.law.gamma_t_ratio, "law.");
     if (l.contains("end_rule")) {
       read(l, "end_rule", text, "law.");
-      s.law.end_rule = contact::end_rule_from_string(text);
+      try {
+        s.law.end_rule = contact::end_rule_from_string(text);
+      } catch (const ParameterError& e) {
+        throw e.renamed("law.end_rule");
+      }
     }
     if (l.contains("damping_input")) {
       read(l, "damping_input", text, "law.");
@@ -170,7 +191,11 @@ Scene scene_from_json(const json& j) {
   }
   if (j.contains("tc_contact")) {
     read(j, "tc_contact", text);
-    s.tc_contact = contact::contact_kind_from_string(text);
+    try {
+      s.tc_contact = contact::contact_kind_from_string(text);
+    } catch (const ParameterError& e) {
+      throw e.renamed("tc_contact");
+    }
   }
   if (j.contains("stages")) {
     const json& st = j.at("stages");
@@ -206,13 +231,15 @@ Scene scene_from_json(const json& j) {
 }
 
 Scene load_scene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ParameterError("scene", path, "a JSON scene file (this is a directory)");
   std::ifstream in(path);
   if (!in) throw ParameterError("scene", path, "a readable JSON scene file");
   json j;
   try {
     j = json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    throw ParameterError("scene", path, std::string("valid JSON (") + e.what() + ")");
+  } catch (const json::exception& e) {  // also out_of_range: a number beyond a double, e.g. 1e400
+    throw ParameterError("scene", path, std::string("valid JSON with finite numbers (") + e.what() + ")");
   }
   return scene_from_json(j);
 }
@@ -225,7 +252,7 @@ void apply_setting(json& scene_json, const std::string& assignment) {
   json value;
   try {
     value = json::parse(text);
-  } catch (const json::parse_error&) {
+  } catch (const json::exception&) {  // not JSON, or a number beyond a double (1e400): a string
     value = text;
   }
   json* node = &scene_json;
@@ -255,10 +282,17 @@ void validate(const Scene& s) {
   auto require = [](const std::string& name, double v, bool ok, const std::string& allowed) {
     if (!std::isfinite(v) || !ok) throw ParameterError(name, v, allowed);
   };
-  contact::validate(s.law);  // names law fields (k_n, kappa, e_n, mu, ...)
+  try {
+    contact::validate(s.law);
+  } catch (const ParameterError& e) {
+    throw e.renamed("law." + e.name());  // the scene key the user wrote
+  }
   require("number_density", s.number_density, s.number_density > 0 && s.number_density <= 50, "(0, 50]");
-  require("base_length", s.base_length, s.base_length >= 3 * s.law.diameter && s.base_length <= 1000,
-          "[3 d, 1000]");
+  // The neighbour grid needs at least 3 columns of width d + skin across the base.
+  require("skin", s.skin, s.skin > 0 && s.skin <= 2.0, "(0, 2] d");
+  const double min_base = 3.0 * (s.law.diameter + s.skin);
+  require("base_length", s.base_length, s.base_length >= min_base && s.base_length <= 1000,
+          "[3 (d + skin), 1000] = [" + ParameterError::format(std::round(min_base * 1e9) / 1e9) + ", 1000]");
   const long n = s.particle_count();
   if (n < 1 || n > 10000000) throw ParameterError("number_density", s.number_density, "N = Nd² L² in [1, 1e7]");
   require("amplitude", s.amplitude, s.amplitude >= 0 && s.amplitude <= 10, "[0, 10] d");
@@ -268,8 +302,6 @@ void validate(const Scene& s) {
   require("law.mass", s.law.mass, s.law.mass == 1.0, "1 (reduced units m = 1)");
   require("law.gamma_n_wall", s.gamma_n_wall, s.gamma_n_wall < 0 || s.gamma_n_wall < 2.0 * std::sqrt(s.law.k_n),
           "< 0 (use the pair's) or below critical damping 2 sqrt(k_n/m)");
-  const double cells_x = s.base_length / (s.law.diameter + s.skin);
-  require("skin", s.skin, s.skin > 0 && s.skin <= 2.0 && cells_x >= 3.0, "(0, 2] d and L/(d + skin) >= 3");
   double n_layers = 0;
   {
     const double per_row = std::floor(s.base_length / s.initial_spacing);

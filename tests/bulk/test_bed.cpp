@@ -54,7 +54,7 @@ TEST(BedScene, BadSettingsAreRefusedWithTheirName) {
     validate(scene_from_json(j));
     FAIL() << "mu = -1 accepted";
   } catch (const contact::ParameterError& e) {
-    EXPECT_EQ(e.name(), "mu");
+    EXPECT_EQ(e.name(), "law.mu");  // the key as written in the scene
   }
   j = to_json(default_scene());
   apply_setting(j, "skin=0");
