@@ -39,3 +39,7 @@ target_compile_definitions(test_app PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stic
                            STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/app_tmp")
 add_dependencies(test_app stickslip)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
+# The version of a build from a tree without .git (the scratch directory is outside any checkout).
+add_test(NAME version_without_git
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DWORK=/tmp/stickslip_version_test_${PROJECT_VERSION}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/app/version_without_git.cmake)
