@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "collision/impact.hpp"
+#include "common/provenance.hpp"
 
 namespace stickslip::collision {
 
@@ -31,7 +32,17 @@ struct TableGrid {
   AngleDistribution distribution = AngleDistribution::flux;
 };
 
-void validate(const TableGrid& g);  // throws contact::ParameterError
+// Bounds that keep every table finite in time and memory (refused by name beyond them).
+inline constexpr std::size_t kMaxTableAngles = 100000;     // angles of one series before refinement
+inline constexpr double kMaxTableRows = 1e7;               // series × angles (≈ 1 GB of rows)
+inline constexpr double kMaxRefinePerBoundary = 10000;     // refine_window / refine_step
+inline constexpr double kMinRefineStepDeg = 1e-9;          // the boundaries' own bisection tolerance
+
+void validate(const TableGrid& g);  // throws ParameterError
+
+// start, start + step, … ≤ stop (degrees), refused by name unless 0 ≤ start ≤ stop < 90, step > 0 and
+// at most kMaxTableAngles angles.
+std::vector<double> angle_range(double start, double stop, double step);
 
 // One table row: one parameter set and angle. For verlet the outcome is the mean over phases
 // of the first touch within a step, with the standard deviation over phases.
@@ -71,13 +82,9 @@ struct Table {
 using Progress = std::function<void(long, long)>;
 Table compute_table(const TableGrid& grid, const Progress& progress = {});
 
-// Metadata recorded in every table file.
-struct TableMetadata {
-  std::string command;
-  std::string version;
-};
-void write_table_csv(std::ostream& out, const Table& t, const TableMetadata& meta);
-void write_series_csv(std::ostream& out, const Table& t, const TableMetadata& meta);
+// Both files record the command and code version in their header.
+void write_table_csv(std::ostream& out, const Table& t, const Provenance& meta);
+void write_series_csv(std::ostream& out, const Table& t, const Provenance& meta);
 
 // The paper's grid (issue "shipped tables"): κ ∈ {2/7, 0.67, 3/4, 0.95}, μ ∈ {0, …, 10},
 // e_n ∈ {0.85, 0.9, 0.95, 1}, γ every 0.5° from 0.5° to 89.5°, pair and wall, overlap rule.
