@@ -13,3 +13,7 @@ target_link_libraries(bench_impact PRIVATE stickslip_collision benchmark::benchm
 add_executable(bench_event_prediction bench_event_prediction.cpp)
 target_link_libraries(bench_event_prediction PRIVATE stickslip_event benchmark::benchmark)
 target_compile_definitions(bench_event_prediction PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The soft DEM and the event engine side by side on the default scene (simulated time per second).
+add_executable(bench_engines bench_engines.cpp)
+target_link_libraries(bench_engines PRIVATE stickslip_bulk)

@@ -145,3 +145,56 @@ TEST(EventEngine, CorruptCheckpointIsRefused) {
 
 }  // namespace
 }  // namespace stickslip::bulk
+
+namespace stickslip::bulk {
+namespace {
+
+// The two engines on the same small scene and initial state (256 spheres, Nd² = 4, k_n = 1e6,
+// the soft DEM at t_c/20, the event engine with the verlet map at that dt): the whole-bed
+// K_N = Σ½|v|²/Σ(Î/2)|Ω|² within 4 combined block errors and the T_z profile within χ²/bin < 4 over
+// the bins with ≥ 1000 particle-samples. Seeds 1, 2, 3 gave ΔK_N/σ = +1.2, −0.6, −1.5 and χ²/bin
+// 0.24, 1.27, 1.42 (bench/bed/compare_engines.py on the same runs through the CLI). The height
+// average K is not compared: here it is 0.08–0.21 higher in the soft DEM (1.2–3.8σ), with a median
+// pair β 0.961–0.972 against the map's 0.978–0.984 — at k_n = 1e6 a contact lasts 2e-3, so the
+// frozen-normal map is not exact; at the default k_n = 1e8 see bulk/README.md "Event-driven engine".
+TEST(EventEngineValidation, ShortRunAgreesWithTheSoftDemOnASmallScene) {
+  Scene s = default_scene();
+  s.number_density = 4.0;
+  s.base_length = 8.0;
+  s.law.k_n = 1e6;
+  s.law.e_n = 0.9;
+  s.top_wall_height = 100.0;
+  s.initial_spacing = 1.2;
+  s.stages = {Stage{"equilibrate", 20.0, 20.0, false}, Stage{"sample", 40.0, 20.0, true}};
+  s.sample_interval = 0.02;
+  s.blocks = 8;
+  Scene e = s;
+  e.engine = EngineKind::event;
+  e.event_map = EventMap::verlet;
+  e.event_map_steps_per_tc = 20.0;
+  Bed soft(s), event(e);
+  soft.run({}, {});
+  event.run({}, {});
+  const BedStatistics a = analyse(soft.sampler(), s, s.sample_interval, soft.median_pair_beta());
+  const BedStatistics b = analyse(event.sampler(), e, e.sample_interval, event.median_pair_beta());
+  const double sigma = std::hypot(a.K_number_weighted_stderr, b.K_number_weighted_stderr);
+  RecordProperty("dK_N_over_sigma", std::to_string((b.K_number_weighted - a.K_number_weighted) / sigma));
+  EXPECT_LT(std::abs(b.K_number_weighted - a.K_number_weighted), 4.0 * sigma)
+      << "soft " << a.K_number_weighted << " +- " << a.K_number_weighted_stderr << ", event " << b.K_number_weighted
+      << " +- " << b.K_number_weighted_stderr;
+  double chi2 = 0;
+  int bins = 0;
+  for (std::size_t k = 0; k < std::min(a.profile.size(), b.profile.size()); ++k) {
+    if (a.profile[k].count < 1000 || b.profile[k].count < 1000) continue;
+    if (a.profile_stderr[k].count < 2 || b.profile_stderr[k].count < 2) continue;
+    const double var = std::pow(a.profile_stderr[k].T[2], 2) + std::pow(b.profile_stderr[k].T[2], 2);
+    chi2 += std::pow(a.profile[k].T[2] - b.profile[k].T[2], 2) / var;
+    ++bins;
+  }
+  ASSERT_GT(bins, 10);
+  RecordProperty("chi2_per_bin_Tz", std::to_string(chi2 / bins));
+  EXPECT_LT(chi2 / bins, 4.0) << bins << " bins";
+}
+
+}  // namespace
+}  // namespace stickslip::bulk

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Compares bed runs of the same scene made by different engines (bench/bed/engines_validation.sh).
+
+For every case directory WORK/<case>/ with engine subdirectories (soft, event_verlet, event_reference):
+K and K_number_weighted with their block standard errors, the difference to the soft DEM in units
+of the combined error, and chi^2 per bin of the T_z and T_R,z profiles (bins with at least 1000
+particle-samples and errors on both sides) against the soft DEM's. Reads only the product's
+summary.json and profiles.csv. Standard library only.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+
+def profile(path):
+    rows = [line for line in open(path) if not line.startswith("#")]
+    return {float(r["z"]): r for r in csv.DictReader(rows)}
+
+
+def chi2(a, b, key):
+    total, bins = 0.0, 0
+    for z, ra in a.items():
+        rb = b.get(z)
+        if rb is None or float(ra["count"]) < 1000 or float(rb["count"]) < 1000:
+            continue
+        ea, eb = ra[key + "_err"], rb[key + "_err"]
+        if not ea or not eb:
+            continue
+        var = float(ea) ** 2 + float(eb) ** 2
+        if var <= 0:
+            continue
+        total += (float(ra[key]) - float(rb[key])) ** 2 / var
+        bins += 1
+    return (total / bins if bins else float("nan")), bins
+
+
+def main(work):
+    print("# engines against the soft DEM on the same scene and initial state (bench/bed/engines_validation.sh)")
+    print("# K, K_N: value +- block standard error; dK/sigma = (K - K_soft)/sqrt(err^2 + err_soft^2);")
+    print("# chi2/bin of T_z and T_Rz against the soft DEM over bins with >= 1000 particle-samples")
+    print("case,engine,K,K_err,dK/sigma,K_N,K_N_err,dK_N/sigma,median_beta,chi2_Tz,chi2_TRz,bins,collisions_or_steps,wall_s")
+    for case in sorted(os.listdir(work)):
+        base = os.path.join(work, case)
+        if not os.path.isdir(base) or not os.path.exists(os.path.join(base, "soft", "summary.json")):
+            continue
+        soft = json.load(open(os.path.join(base, "soft", "summary.json")))
+        soft_p = profile(os.path.join(base, "soft", "profiles.csv"))
+        for engine in ("soft", "event_verlet", "event_reference"):
+            path = os.path.join(base, engine, "summary.json")
+            if not os.path.exists(path):
+                continue
+            s = json.load(open(path))
+            p = profile(os.path.join(base, engine, "profiles.csv"))
+
+            def sig(key):
+                e = math.hypot(s[key + "_stderr"], soft[key + "_stderr"])
+                return (s[key] - soft[key]) / e if e > 0 else float("nan")
+
+            cz, bins = chi2(p, soft_p, "T_z")
+            cr, _ = chi2(p, soft_p, "T_Rz")
+            work_done = s.get("collisions", s.get("steps"))
+            beta = s["median_pair_beta"]
+            print(f"{case},{engine},{s['K']:.4f},{s['K_stderr']:.4f},{sig('K'):+.2f},{s['K_number_weighted']:.4f},"
+                  f"{s['K_number_weighted_stderr']:.4f},{sig('K_number_weighted'):+.2f},"
+                  f"{beta if beta is None else round(beta, 4)},{cz:.2f},{cr:.2f},{bins},{work_done},{s['wall_seconds']:.1f}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "/tmp/stickslip-engines")

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The event-driven engine against the soft DEM on the same scene and the same initial state
+# (same seed): the default scene (1600 spheres, Nd² = 4, e_n = 0.95, k_n = 1e8) at
+# (κ = 2/7, 3/4) × (μ = 0.01, 0.5, 10), every stage at dt = t_c/100 for the soft DEM, and the event
+# engine with the verlet map at that dt (same physics) and with the reference map (dt → 0).
+# E time units to equilibrate, then S sampled.
+#
+#   bench/bed/engines_validation.sh [BUILD_DIR] [WORK_DIR] [E] [S] [JOBS]   (default E = S = 20, JOBS = 2)
+#
+# Cost on one core here: ~170 s per soft run at E = S = 20, ~1 s per event run.
+# Writes WORK_DIR/<case>/<engine>/ (the bed outputs) and prints the comparison table
+# (bench/bed/compare_engines.py) on stdout.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-$here/../../build/release}
+work=${2:-/tmp/stickslip-engines}
+equilibrate=${3:-20}
+sample=${4:-20}
+jobs=${5:-2}
+mkdir -p "$work"
+stages="[{\"name\":\"equilibrate\",\"duration\":$equilibrate,\"steps_per_tc\":100,\"sample\":false},{\"name\":\"sample\",\"duration\":$sample,\"steps_per_tc\":100,\"sample\":true}]"
+runs=()
+for kappa in 0.2857142857142857 0.75; do
+  for mu in 0.01 0.5 10; do
+    case=k${kappa:0:4}_mu$mu
+    common=(--quiet --no-plots --set "law.kappa=$kappa" --set "law.mu=$mu" --set "stages=$stages" --set checkpoint_interval=10)
+    runs+=("$work/$case/soft|${common[*]}")
+    runs+=("$work/$case/event_verlet|${common[*]} --set engine=event --set event_map=verlet --set event_map_steps_per_tc=100")
+    runs+=("$work/$case/event_reference|${common[*]} --set engine=event --set event_map=reference")
+  done
+done
+run_one() {
+  local out=${1%%|*} args=${1#*|}
+  [[ -f $out/summary.json ]] && return 0
+  if [[ -f $out/checkpoint.bin ]]; then
+    "$build/stickslip" bed --quiet --no-plots --restart "$out"
+  else
+    # shellcheck disable=SC2086  # args are the words written above, none with spaces
+    "$build/stickslip" bed $args --out "$out"
+  fi
+}
+export -f run_one
+export build
+printf '%s\n' "${runs[@]}" | xargs -d '\n' -P "$jobs" -I{} bash -c 'run_one "$@"' _ {}
+python3 "$here/compare_engines.py" "$work"
