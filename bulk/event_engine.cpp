@@ -55,6 +55,7 @@ void EventEngine::start(const Particles& initial) {
   slot_.assign(n_, 0);
   members_.assign(static_cast<std::size_t>(columns_) * columns_, {});
   calendar_ = event::EventCalendar(static_cast<std::size_t>(n_));
+  compact_above_ = 8 * static_cast<std::uint64_t>(n_) + 1024;
   const double L = scene_.base_length;
   for (int i = 0; i < n_; ++i) {
     x_[i].x -= L * std::floor(x_[i].x / L);
@@ -295,7 +296,6 @@ void EventEngine::cross(int i, double now) {
 void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) {
   const StageGrid g = grid(clock.stage);
   const double target = clock.stage_start_time + static_cast<double>(clock.step_in_stage + quanta) * g.quantum;
-  const std::size_t compact_above = 8 * static_cast<std::size_t>(n_) + 1024;
   for (;;) {
     const auto next = calendar_.peek();
     if (!next || next->time > target) break;
@@ -317,7 +317,13 @@ void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sa
     }
     ++events_;
     ++events_this_process_;
-    if (calendar_.size() > compact_above) calendar_.compact();
+    if (calendar_.size() > compact_above_) {
+      // Stale events are dropped only when they reach the top; clear them out once the heap has
+      // doubled since the last clean-up (at least 8 entries per particle: no thrashing when most
+      // scheduled events are valid).
+      calendar_.compact();
+      compact_above_ = std::max<std::uint64_t>(8 * static_cast<std::uint64_t>(n_) + 1024, 2 * calendar_.size());
+    }
   }
   clock.step_in_stage += quanta;
   clock.time = clock.stage_start_time + static_cast<double>(clock.step_in_stage) * g.quantum;
@@ -441,6 +447,7 @@ void EventEngine::write_state(checkpoint_io::Writer& w) const {
   w.put<std::uint64_t>(calendar_.entries().size());
   for (const auto& e : calendar_.entries()) put_event(w, e);
   for (long c : {pair_collisions_, wall_collisions_, crossings_, tc_model_events_, events_}) w.put(c);
+  w.put(compact_above_);
 }
 
 void EventEngine::read_state(checkpoint_io::Reader& r) {
@@ -464,6 +471,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   std::vector<event::Event> events(n_events);
   for (auto& e : events) e = get_event(r, n_);
   for (long* c : {&pair_collisions_, &wall_collisions_, &crossings_, &tc_model_events_, &events_}) r.get(*c);
+  r.get(compact_above_);
   const std::size_t n = static_cast<std::size_t>(n_);
   std::size_t members = 0;
   for (const auto& m : members_) {

@@ -8,11 +8,6 @@
 
 namespace stickslip::bulk::event {
 
-bool earlier(const Event& x, const Event& y) {
-  return std::tie(x.time, x.type, x.a, x.b, x.count_a, x.count_b) <
-         std::tie(y.time, y.type, y.a, y.b, y.count_a, y.count_b);
-}
-
 bool EventCalendar::schedule(double time, EventType type, std::int32_t a, std::int32_t b) {
   if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule: time is NaN");
   if (!std::isfinite(time)) return false;

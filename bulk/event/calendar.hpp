@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 namespace stickslip::bulk::event {
@@ -30,7 +31,10 @@ struct Event {
 };
 
 // Strict weak (in fact total on distinct events) order: earlier first, then type, a, b, counters.
-bool earlier(const Event& x, const Event& y);
+inline bool earlier(const Event& x, const Event& y) {
+  if (x.time != y.time) return x.time < y.time;
+  return std::tie(x.type, x.a, x.b, x.count_a, x.count_b) < std::tie(y.type, y.a, y.b, y.count_a, y.count_b);
+}
 
 class EventCalendar {
  public:
