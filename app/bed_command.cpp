@@ -1,8 +1,9 @@
-// `stickslip bed`: the vibrated-bed DEM (bulk/). Options are parsed in main.cpp.
+// `stickslip bed`: the vibrated-bed DEM (bulk/).
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -60,7 +61,7 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
   if (!o.restart_dir.empty() && (!o.scene_file.empty() || !o.settings.empty() || o.time > 0))
     throw contact::ParameterError("--restart", o.restart_dir,
                                   "alone: a restart continues the checkpoint's scene (no --scene, --set or --time)");
-  // Everything is validated before any file is written.
+  // Everything is validated, and the output directory locked, before any computation.
   Bed bed;
   bool restarted = false;
   if (!o.restart_dir.empty()) {
@@ -82,23 +83,25 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
     std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps.c_str(), o.export_lammps.c_str());
     return 0;
   }
+  const bool same_run = restarted && std::filesystem::path(out).lexically_normal() ==
+                                         std::filesystem::path(o.restart_dir).lexically_normal();
+  const RunDirectory run_dir(out, same_run, o.force);
 
   ProgressBar bar;
   const auto t0 = std::chrono::steady_clock::now();
 
-  const bool completed = bed.run([&](const Bed& b) { write_checkpoint(out, b); },
+  const bool completed = bed.run([&](const Bed& b) { run_dir.checkpoint(b); },
                                  o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar),
                                  o.stop_at);
   info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
-  write_checkpoint(out, bed);
   if (!completed) {
+    run_dir.checkpoint(bed);
     std::fprintf(stderr, "stickslip bed: stopped at t = %.6g; continue with: stickslip bed --restart %s\n",
                  bed.clock().time, out.c_str());
     return 0;
   }
-  write_outputs(out, bed, info);
-  if (!o.no_plots) write_plots(out);
+  run_dir.finish(bed, info, !o.no_plots);
   const double rate = info.wall_seconds > 0 ? bed.work() / info.wall_seconds : 0.0;
   std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g %s/s)\n", out.c_str(),
                rate, std::string(bed.engine().work_unit()).c_str());

@@ -37,6 +37,7 @@ struct BedOptions {
   std::string export_lammps;             // --export-lammps FILE
   bool no_plots = false;
   bool quiet = false;
+  bool force = false;                    // --force: replace an existing --out directory of another run
 };
 int run_bed(const Invocation& inv, const BedOptions& options);
 

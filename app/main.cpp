@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
                                                                  "(+ FILE.data) and exit");
   bed->add_flag("--no-plots", bed_options.no_plots, "do not make the PNG plots");
   bed->add_flag("--quiet", bed_options.quiet, "no progress bar");
+  bed->add_flag("--force", bed_options.force, "replace an existing --out directory of another run");
   // ---- end bed ----
 
   try {

@@ -24,41 +24,6 @@ namespace stickslip::bulk {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-void write_file_atomic(const std::string& path, const std::string& bytes) {
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp");
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    throw std::runtime_error("cannot sync " + tmp.string() + ": " + std::strerror(errno));
-  if (std::rename(tmp.c_str(), target.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp.string() + ": " + std::strerror(errno));
-  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 namespace {
 
 std::string stage_dt_text(const Scene& s) {
@@ -256,11 +221,11 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
     }
   }
 
-  // Write all under temporary names, then rename together.
-  write_file_atomic((fs::path(dir) / "beta_table.csv").string(), bt.str());
-  write_file_atomic((fs::path(dir) / "profiles.csv").string(), p.str());
-  write_file_atomic((fs::path(dir) / "contacts.csv").string(), contacts_text);
-  write_file_atomic((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
+  // Each file atomically; the directory as a whole is put in place by RunDirectory::finish.
+  write_file_atomic(fs::path(dir) / "beta_table.csv", bt.str());
+  write_file_atomic(fs::path(dir) / "profiles.csv", p.str());
+  write_file_atomic(fs::path(dir) / "contacts.csv", contacts_text);
+  write_file_atomic(fs::path(dir) / "summary.json", j.dump(2) + "\n");
 }
 
 bool write_plots(const std::string& dir) {
@@ -269,13 +234,70 @@ bool write_plots(const std::string& dir) {
 
 void write_checkpoint(const std::string& dir, const Bed& bed) {
   fs::create_directories(dir);
-  write_file_atomic((fs::path(dir) / "checkpoint.bin").string(), bed.serialize());
+  write_file_atomic(fs::path(dir) / "checkpoint.bin", bed.serialize());
+}
+
+RunDirectory::RunDirectory(const std::string& dir, bool same_run, bool force) : dir_(dir) {
+  const fs::path target(dir);
+  if (target.filename().empty() || target.filename() == "." || target.filename() == "..")
+    throw contact::ParameterError("--out", dir, "a directory name (not empty, '.' or '..', no trailing '/')");
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (!fs::is_directory(parent))
+    throw contact::ParameterError("--out", dir, "a path whose parent " + parent.string() + " is a writable directory");
+  if (fs::exists(fs::symlink_status(target)) && !fs::is_directory(target))
+    throw contact::ParameterError("--out", dir, "a directory (" + dir + " exists and is not a directory)");
+  fs::path lock_path = target;
+  lock_path += ".lock";
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw contact::ParameterError("--out", dir, "a path in a writable directory (" + parent.string() + " is not writable)");
+  if (!lock_.try_lock(lock_path))
+    throw contact::ParameterError("--out", dir,
+                                  "a directory no other run is writing (" + lock_path.string() + " is locked by a running stickslip bed)");
+  files::remove_stray_temporaries(target);
+  if (fs::exists(target) && !same_run && !force)
+    throw contact::ParameterError("--out", dir,
+                                  "a new directory: " + dir + " exists (another run's outputs); pass --force to replace it");
+  // The staging directory is created beside DIR: fail now, not after the run, if that cannot be done.
+  const fs::path probe = files::make_staging_directory(target);
+  fs::remove(probe, ec);
+}
+
+void RunDirectory::checkpoint(const Bed& bed) const {
+  const fs::path staged = files::make_staging_directory(dir_);
+  try {
+    write_checkpoint(staged.string(), bed);
+    files::commit_directory(staged, dir_);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staged, ec);
+    throw;
+  }
+}
+
+void RunDirectory::finish(const Bed& bed, const RunInfo& info, bool plots) const {
+  const fs::path staged = files::make_staging_directory(dir_);
+  try {
+    write_checkpoint(staged.string(), bed);
+    write_outputs(staged.string(), bed, info);
+    if (plots && !write_plots(staged.string())) {
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(staged))
+        if (e.path().extension() == ".png") fs::remove(e.path(), ec);
+    }
+    files::commit_directory(staged, dir_);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staged, ec);
+    throw;
+  }
 }
 
 Bed read_checkpoint(const std::string& dir) {
   const fs::path p = fs::path(dir) / "checkpoint.bin";
-  if (!fs::exists(p)) throw std::runtime_error("no checkpoint at " + p.string());
-  return Bed::deserialize(read_file(p.string()));
+  if (!fs::is_regular_file(p)) throw std::runtime_error("no checkpoint at " + p.string());
+  return Bed::deserialize(read_file(p));
 }
 
 }  // namespace stickslip::bulk

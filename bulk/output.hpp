@@ -1,8 +1,11 @@
 #pragma once
 // Output files of `stickslip bed` (bulk/README.md "Outputs"). Every file carries the scene, the
-// code version, the command, the integrator and dt. All files of a run are written to temporary
-// names first and renamed into place together at the end, so a failed run leaves none behind.
+// code version, the command, the integrator and dt. A run's directory is replaced whole
+// (RunDirectory): all its files are written into a temporary sibling and put in place together,
+// so a killed or failed run leaves the previous complete directory, never a mix.
 #include <string>
+
+#include "common/atomic_file.hpp"
 
 #include "bulk/bed.hpp"
 
@@ -15,21 +18,46 @@ struct RunInfo {
   bool restarted = false;
 };
 
-// Writes `bytes` to `path` atomically: temporary file in the same directory, fsync, rename, fsync
-// of the directory. Throws std::runtime_error on failure.
-void write_file_atomic(const std::string& path, const std::string& bytes);
-std::string read_file(const std::string& path);
+using files::read_file;
+using files::write_file_atomic;
 
-// summary.json, profiles.csv, contacts.csv in `dir` (created if missing).
+// summary.json, profiles.csv, contacts.csv, beta_table.csv in `dir` (created if missing; the
+// staging directory of RunDirectory::finish).
 void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info);
 
 // The profile plots (PNG) through bulk/plot_profiles.py; returns false with a warning on stderr
 // when python3 with matplotlib is not available.
 bool write_plots(const std::string& dir);
 
-// Checkpoint of `bed` as dir/checkpoint.bin (atomic).
+// Checkpoint of `bed` as dir/checkpoint.bin (one atomic file; the run directory is replaced
+// whole by RunDirectory::checkpoint).
 void write_checkpoint(const std::string& dir, const Bed& bed);
 Bed read_checkpoint(const std::string& dir);  // validated; throws std::runtime_error
+
+// The output directory DIR of one run, held for the run's lifetime:
+//  - a second run into DIR is refused while this one lives (flock on DIR.lock, released at exit,
+//    even by SIGKILL);
+//  - an existing DIR is refused unless `same_run` (DIR holds the checkpoint being continued) or
+//    `force` (replace another run's directory); DIR an existing file is refused;
+//  - every checkpoint and the final outputs replace DIR whole (files::commit_directory): a kill at
+//    any moment leaves the previous complete DIR or the new complete one, plus at most a
+//    temporary sibling DIR.tmp-*, which the next run into DIR removes.
+// Everything is checked in the constructor, before any computation.
+class RunDirectory {
+ public:
+  RunDirectory(const std::string& dir, bool same_run, bool force);
+  const std::string& path() const { return dir_; }
+  // DIR becomes a directory holding only checkpoint.bin of `bed`.
+  void checkpoint(const Bed& bed) const;
+  // DIR becomes the finished run: checkpoint.bin, summary.json, profiles.csv, contacts.csv,
+  // beta_table.csv and, with `plots`, the PNG plots (a failing plot leaves none of the PNGs and
+  // does not fail the run).
+  void finish(const Bed& bed, const RunInfo& info, bool plots) const;
+
+ private:
+  std::string dir_;
+  files::FileLock lock_;
+};
 
 // The LAMMPS input deck of the scene (pair gran/hooke/history, fix wall/gran hooke/history with
 // wiggle, fix nve/sphere) and its data file `path + ".data"` with the bed's initial state.

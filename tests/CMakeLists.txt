@@ -19,6 +19,13 @@ gtest_discover_tests(test_cvode_long DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long
 stickslip_test(test_bulk bulk/test_bed.cpp)
 target_link_libraries(test_bulk PRIVATE stickslip_bulk)
 target_compile_definitions(test_bulk PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `stickslip bed` run through posix_spawn: exit codes, messages, files left behind.
+stickslip_test(test_bulk_cli bulk/test_bed_cli.cpp)
+target_link_libraries(test_bulk_cli PRIVATE stickslip_bulk)
+add_dependencies(test_bulk_cli stickslip)
+target_compile_definitions(test_bulk_cli PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"
+                           STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/bulk_cli_tmp")
 # A bad --set value: clear error, non-zero exit, and no output directory left behind.
 add_test(NAME bed_cli_refuses_bad_set
          COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.mu=-1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'mu' \"$1.err\" && test ! -e \"$1\""

@@ -1,0 +1,244 @@
+#pragma once
+// The one way stickslip writes an output: whole or not at all, and durable once it returns.
+//
+// A file: written to a temporary of a unique name in the target's directory (O_EXCL, pid and
+// random bits: concurrent writers never share it), fsync'ed, renamed over the target, and the
+// directory fsync'ed. rename(2) replaces the target atomically: a reader sees the old file or the
+// new one, never a mix; a kill leaves at most the temporary `.NAME.tmp-PID-XXXX`.
+//
+// A directory of files (a run's outputs): filled as a temporary sibling `DIR.tmp-PID-XXXX`, every
+// file and the directory fsync'ed, then put in place by commit_directory (see there for what is
+// atomic). remove_stray_temporaries deletes the temporaries a killed writer left.
+#include <fcntl.h>
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+namespace stickslip::files {
+
+namespace fs = std::filesystem;
+
+namespace detail {
+
+inline std::runtime_error os_error(const std::string& what, const fs::path& p, int err) {
+  return std::runtime_error(what + " " + p.string() + ": " + std::strerror(err));
+}
+
+// "-PID-XXXXXXXX": unique among live processes (pid) and among one process's calls (random).
+inline std::string unique_suffix() {
+  static std::mt19937_64 bits{std::random_device{}() ^ (static_cast<std::uint64_t>(::getpid()) << 32)};
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "-%ld-%08llx", static_cast<long>(::getpid()),
+                static_cast<unsigned long long>(bits() & 0xffffffffULL));
+  return buf;
+}
+
+inline fs::path directory_of(const fs::path& p) {
+  return p.parent_path().empty() ? fs::path(".") : p.parent_path();
+}
+
+inline void write_all(int fd, std::string_view bytes, const fs::path& p) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw os_error("cannot write", p, errno);
+    }
+    done += static_cast<std::size_t>(w);
+  }
+}
+
+}  // namespace detail
+
+// fsync of a file or a directory (a directory's fsync makes the names in it durable).
+inline void sync_path(const fs::path& p) {
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw detail::os_error("cannot open", p, errno);
+  const int rc = ::fsync(fd), err = errno;
+  ::close(fd);
+  // Some file systems refuse fsync on a directory (EINVAL): nothing more can be done there.
+  if (rc != 0 && !(err == EINVAL && fs::is_directory(p))) throw detail::os_error("cannot sync", p, err);
+}
+
+// Writes `bytes` to `target` atomically and durably (see the top of this file).
+inline void write_file_atomic(const fs::path& target, std::string_view bytes) {
+  if (fs::is_directory(target))
+    throw std::runtime_error("cannot write " + target.string() + ": it is a directory");
+  const fs::path dir = detail::directory_of(target);
+  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + detail::unique_suffix());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw detail::os_error("cannot write", tmp, errno);
+  try {
+    detail::write_all(fd, bytes, tmp);
+    if (::fsync(fd) != 0) throw detail::os_error("cannot sync", tmp, errno);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw detail::os_error("cannot write", tmp, err);
+  }
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw detail::os_error("cannot rename " + tmp.string() + " to", target, err);
+  }
+  sync_path(dir);
+}
+
+// The same, with the contents produced by `fill` (a stream error is a failure: nothing written).
+inline void write_file_atomic(const fs::path& target, const std::function<void(std::ostream&)>& fill) {
+  std::ostringstream out;
+  fill(out);
+  if (!out) throw std::runtime_error("cannot write " + target.string() + ": formatting failed");
+  write_file_atomic(target, out.view());
+}
+
+inline std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || fs::is_directory(path)) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A fresh, empty temporary directory beside `target`: `target.tmp-PID-XXXXXXXX`.
+inline fs::path make_staging_directory(const fs::path& target) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fs::path tmp = target;
+    tmp += ".tmp" + detail::unique_suffix();
+    if (::mkdir(tmp.c_str(), 0755) == 0) return tmp;
+    if (errno != EEXIST) throw detail::os_error("cannot create", tmp, errno);
+  }
+  throw std::runtime_error("cannot create a temporary directory beside " + target.string());
+}
+
+// Puts the complete directory `staged` (every file in it already written) at `target`.
+//   - Every file in `staged`, then `staged` itself, is fsync'ed first: what is renamed is durable.
+//   - `target` absent: rename(2), atomic: `target` does not exist, then exists complete.
+//   - `target` present: renameat2(RENAME_EXCHANGE) swaps the two names in one atomic step (Linux
+//     >= 3.15 on ext4, xfs, btrfs, tmpfs...), so `target` is at every instant the complete old or
+//     the complete new directory; the old one, now under the staged name, is then removed. Where
+//     the file system refuses the exchange (EINVAL/ENOSYS), the fallback is NOT atomic: the old
+//     directory is renamed aside to `target.old-PID-XXXX`, the new one renamed in, the old one
+//     removed; between the two renames `target` is missing (both complete copies exist under the
+//     temporary names).
+//   - The parent directory is fsync'ed after the rename: the new name is durable when this returns.
+// A kill at any moment leaves `target` complete (old or new) plus at most one temporary sibling,
+// which remove_stray_temporaries deletes (except in the fallback's window described above).
+inline void commit_directory(const fs::path& staged, const fs::path& target) {
+  for (const auto& e : fs::directory_iterator(staged))
+    if (e.is_regular_file()) sync_path(e.path());
+  sync_path(staged);
+  const fs::path parent = detail::directory_of(target);
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(target))) {
+    if (std::rename(staged.c_str(), target.c_str()) != 0)
+      throw detail::os_error("cannot rename " + staged.string() + " to", target, errno);
+    sync_path(parent);
+    return;
+  }
+  if (::renameat2(AT_FDCWD, staged.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    sync_path(parent);
+    fs::remove_all(staged, ec);  // the old contents, now under the staged name
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS)
+    throw detail::os_error("cannot exchange " + staged.string() + " with", target, errno);
+  fs::path aside = target;
+  aside += ".old" + detail::unique_suffix();
+  if (std::rename(target.c_str(), aside.c_str()) != 0)
+    throw detail::os_error("cannot move aside", target, errno);
+  if (std::rename(staged.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    std::rename(aside.c_str(), target.c_str());
+    throw detail::os_error("cannot rename " + staged.string() + " to", target, err);
+  }
+  sync_path(parent);
+  fs::remove_all(aside, ec);
+}
+
+// Deletes the siblings `target.tmp-*` and `target.old-*` that a killed writer of `target` left;
+// if `target` itself is missing and a `target.old-*` exists (a kill inside the non-atomic
+// fallback of commit_directory), that complete old directory is renamed back first.
+// Call it only while holding the lock of `target` (no live writer then owns them).
+inline void remove_stray_temporaries(const fs::path& target) {
+  const fs::path parent = detail::directory_of(target);
+  const std::string name = target.filename().string();
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) return;
+  bool target_exists = fs::exists(fs::symlink_status(target));
+  std::vector<fs::path> stray;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(name + ".old-", 0) == 0 && !target_exists && std::rename(e.path().c_str(), target.c_str()) == 0) {
+      target_exists = true;
+      continue;
+    }
+    if (n.rfind(name + ".tmp-", 0) == 0 || n.rfind(name + ".old-", 0) == 0) stray.push_back(e.path());
+  }
+  for (const auto& p : stray) fs::remove_all(p, ec);
+}
+
+// An exclusive advisory lock (flock) on the file `path` (created if missing), held until the
+// object is destroyed or the process exits — a killed process never leaves a stale lock. The
+// file itself stays (removing it would let a second process lock a fresh inode while a first
+// still holds the old one).
+class FileLock {
+ public:
+  FileLock() = default;
+  // False if another process holds it (then nothing is held); throws if the file cannot be opened.
+  bool try_lock(const fs::path& path) {
+    release();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw detail::os_error("cannot open the lock file", path, errno);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd_);
+      fd_ = -1;
+      if (err == EWOULDBLOCK) return false;
+      throw detail::os_error("cannot lock", path, err);
+    }
+    return true;
+  }
+  void release() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  FileLock(FileLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  FileLock& operator=(FileLock&& o) noexcept {
+    if (this != &o) {
+      release();
+      fd_ = o.fd_;
+      o.fd_ = -1;
+    }
+    return *this;
+  }
+  ~FileLock() { release(); }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace stickslip::files
