@@ -90,9 +90,23 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
   ProgressBar bar;
   const auto t0 = std::chrono::steady_clock::now();
 
-  const bool completed = bed.run([&](const Bed& b) { run_dir.checkpoint(b); },
-                                 o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar),
-                                 o.stop_at);
+  double last_checkpoint = same_run ? bed.clock().time : -1.0;
+  bool completed = false;
+  try {
+    completed = bed.run(
+        [&](const Bed& b) {
+          run_dir.checkpoint(b);
+          last_checkpoint = b.clock().time;
+        },
+        o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar), o.stop_at);
+  } catch (const BlowUp& e) {
+    if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
+    char kept[64];
+    std::snprintf(kept, sizeof kept, "%.9g", last_checkpoint);
+    throw BlowUp(std::string(e.what()) +
+                 (last_checkpoint >= 0 ? "; the last good checkpoint (t = " + std::string(kept) + ") is kept in " + out
+                                       : "; no checkpoint was written (set checkpoint_interval to keep one)"));
+  }
   info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
   if (!completed) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace stickslip::bulk {
@@ -39,6 +40,54 @@ Vec3 Bed::momentum() const {
   return p;
 }
 
+void Bed::check_state() const { check_blow_up(scene_, engine_->particles(clock_), clock_); }
+
+void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock) {
+  const double m = scene.law.mass, R = 0.5 * scene.law.diameter;
+  const double inertia = contact::kInertiaFactor * m * R * R;
+  // One pass: a non-finite component anywhere makes the sum non-finite.
+  double sum = 0.0, kinetic = 0.0;
+  for (int i = 0; i < p.size(); ++i) {
+    const double v2 = norm2(p.velocity[i]), w2 = norm2(p.spin[i]);
+    kinetic += 0.5 * m * v2 + 0.5 * inertia * w2;
+    sum += p.position[i].x + p.position[i].y + p.position[i].z;
+  }
+  sum += kinetic;
+  const Stage& stage = scene.stages[std::min<int>(clock.stage, static_cast<int>(scene.stages.size()) - 1)];
+  char where[160];
+  std::snprintf(where, sizeof where, "at t = %.9g (stage %s, dt = t_c/%g)", clock.time, stage.name.c_str(),
+                stage.steps_per_tc);
+  const std::string cause =
+      "; likely cause: the time step is too large for k_n (a particle pressed by several contacts at once "
+      "needs more steps_per_tc than one contact's stability limit) or k_n is too small for these speeds";
+  if (!std::isfinite(sum)) {
+    for (int i = 0; i < p.size(); ++i) {
+      const Vec3 c[3] = {p.position[i], p.velocity[i], p.spin[i]};
+      const char* what[3] = {"position", "velocity", "spin"};
+      for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(c[k].x) || !std::isfinite(c[k].y) || !std::isfinite(c[k].z))
+          throw BlowUp("the bed blew up " + std::string(where) + ": particle " + std::to_string(i) + " has a " +
+                       what[k] + " that is not finite" + cause);
+    }
+    throw BlowUp("the bed blew up " + std::string(where) + ": the kinetic energy is not finite" + cause);
+  }
+  const double u = scene.velocity_unit();
+  const double height = scene.top_wall_height - scene.wall_min();
+  const double bound = kBlowUpEnergyFactor * m * (0.5 * u * u + scene.gravity * height);
+  const double mean = p.size() > 0 ? kinetic / p.size() : 0.0;
+  if (mean > bound) {
+    int fastest = 0;
+    for (int i = 1; i < p.size(); ++i)
+      if (norm2(p.velocity[i]) > norm2(p.velocity[fastest])) fastest = i;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  ": the mean kinetic energy per particle %.6g exceeds %g m(U^2/2 + g H) = %.6g, the fastest "
+                  "particle %d has |v| = %.6g",
+                  mean, kBlowUpEnergyFactor, bound, fastest, norm(p.velocity[fastest]));
+    throw BlowUp("the bed blew up " + std::string(where) + text + cause);
+  }
+}
+
 // The stage plan: each stage is advanced in chunks that end on its sampling instants, on the
 // checkpoint times and on `stop_at_time` (rounded up to whole quanta), and at most max_chunk long.
 bool Bed::run(const std::function<void(const Bed&)>& on_checkpoint,
@@ -70,6 +119,7 @@ bool Bed::run(const std::function<void(const Bed&)>& on_checkpoint,
     if (std::isfinite(clock_.next_checkpoint)) chunk = std::min(chunk, quanta_until(clock_.next_checkpoint));
     if (stop_at_time > 0) chunk = std::min(chunk, quanta_until(stop_at_time));
     engine_->advance(chunk, clock_, log_, stage.sample);
+    check_state();
     if (stage.sample && clock_.step_in_stage % every == 0 && sampler_.samples < planned_samples_total) {
       const Particles& p = engine_->particles(clock_);
       sampler_.add(p.position, p.velocity, p.spin, wall_z(), scene_.base_velocity(), scene_.law.diameter);

@@ -25,6 +25,12 @@ struct Progress {
   double wall_seconds = 0.0;  // in this process
 };
 
+inline constexpr double kBlowUpEnergyFactor = 100.0;
+
+// The engine-neutral blow-up checks of Bed::run on the state `p` at `clock`: throws BlowUp naming
+// the time, the particle and the likely cause.
+void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock);
+
 class Bed {
  public:
   // The initial state (lattice, random velocities and spins from scene.seed) and the scene's engine.
@@ -42,6 +48,9 @@ class Bed {
   // Runs until the stage plan is done. `on_checkpoint` is called at every checkpoint time
   // (scene.checkpoint_interval) and `on_progress` about once per wall-clock second.
   // Stops early (returns false) if `stop_at_time` > 0 and the clock reaches it.
+  // Throws BlowUp (engine.hpp) when, after a chunk, the state is not finite or the mean kinetic
+  // energy per particle exceeds kBlowUpEnergyFactor · m(U²/2 + g H) (U the velocity unit, H the
+  // top wall's height above the wall's lowest point): no driving of the bed holds that much.
   bool run(const std::function<void(const Bed&)>& on_checkpoint, const std::function<void(const Progress&)>& on_progress,
            double stop_at_time = 0.0);
 
@@ -67,6 +76,7 @@ class Bed {
 
  private:
   long planned_samples() const;
+  void check_state() const;  // throws BlowUp
 
   Scene scene_;
   std::unique_ptr<Engine> engine_;

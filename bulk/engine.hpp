@@ -5,6 +5,7 @@
 // (soft_engine.hpp) and the event-driven hard-sphere engine fed by the collision map
 // (event_engine.hpp).
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -16,6 +17,14 @@
 #include "bulk/scene.hpp"
 
 namespace stickslip::bulk {
+
+// The dynamics has blown up (a non-finite state, unbounded energy, an impossible overlap): the
+// message names the time, the particle and the likely cause. The run stops; nothing of the
+// blown-up state is written.
+class BlowUp : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // Where the run is in its stage plan. Within a stage, time advances in whole quanta of the
 // engine's grid (StageGrid), so that sampling and checkpoint instants fall on the same times in an

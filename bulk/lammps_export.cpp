@@ -20,12 +20,8 @@ namespace stickslip::bulk {
 
 void export_lammps(const std::string& path, const Bed& bed, const RunInfo& info) {
   const Scene& s = bed.scene();
-  const auto pc = contact::coefficients(s.law, contact::ContactKind::pair);
-  auto wc = contact::coefficients(s.law, contact::ContactKind::wall);
-  if (s.law.damping_input == contact::DampingInput::gamma_per_unit_mass && s.gamma_n_wall >= 0) {
-    wc.gamma_n = s.gamma_n_wall;
-    wc.gamma_t = s.law.gamma_t_ratio * wc.gamma_n;
-  }
+  const auto pc = s.coefficients(contact::ContactKind::pair);
+  const auto wc = s.coefficients(contact::ContactKind::wall);
   if (s.law.end_rule != contact::EndRule::overlap)
     throw contact::ParameterError("law.end_rule", std::string(contact::to_string(s.law.end_rule)),
                                   "overlap (LAMMPS gran/hooke/history has only the overlap rule)");

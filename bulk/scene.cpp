@@ -1,5 +1,8 @@
 #include "bulk/scene.hpp"
 
+#include "collision/integrators.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -20,6 +23,21 @@ double Scene::base_velocity() const { return 2.0 * std::numbers::pi * amplitude 
 
 double Scene::contact_time() const {
   return contact::timescales(law, tc_contact).contact_duration(law.end_rule);
+}
+
+contact::ContactCoefficients Scene::coefficients(contact::ContactKind kind) const {
+  contact::ContactCoefficients c = contact::coefficients(law, kind);
+  if (kind == contact::ContactKind::wall && law.damping_input == contact::DampingInput::gamma_per_unit_mass &&
+      gamma_n_wall >= 0.0) {
+    c.gamma_n = gamma_n_wall;
+    c.gamma_t = law.gamma_t_ratio * c.gamma_n;
+  }
+  return c;
+}
+
+double Scene::velocity_unit() const {
+  const double u0 = base_velocity();
+  return u0 > 0 ? u0 : 1.0;
 }
 
 double Scene::dt(const Stage& s) const { return contact_time() / s.steps_per_tc; }
@@ -309,12 +327,22 @@ void validate(const Scene& s) {
   require("initial_speed", s.initial_speed, s.initial_speed >= 0 && s.initial_speed <= 100, "[0, 100] U_0");
   require("initial_energy_ratio", s.initial_energy_ratio, s.initial_energy_ratio > 0, "> 0 (KE_T/KE_R at t = 0)");
   if (s.stages.empty()) throw ParameterError("stages", "[]", "at least one stage");
-  // Velocity Verlet is stable for ω_max dt < 2 (collision/verlet.cpp); require a margin.
+  // The explicit stability limit of velocity Verlet on one pair and one wall contact, damping
+  // included (collision::verlet_max_stable_dt, the impact solver's limit): dt = t_c/N below it.
+  // It is a single contact's limit; a particle pressed by several contacts at once has faster
+  // modes, which the run's blow-up checks catch (Bed::run, SoftEngine).
+  const double dt_stable = std::min(collision::verlet_max_stable_dt(s.coefficients(contact::ContactKind::pair)),
+                                    collision::verlet_max_stable_dt(s.coefficients(contact::ContactKind::wall)));
+  const double n_stable = s.contact_time() / dt_stable;
   for (std::size_t i = 0; i < s.stages.size(); ++i) {
     const Stage& st = s.stages[i];
     const std::string prefix = "stages." + std::to_string(i) + ".";
     require(prefix + "duration", st.duration, st.duration >= 0 && st.duration <= 1e7, "[0, 1e7]");
     require(prefix + "steps_per_tc", st.steps_per_tc, st.steps_per_tc >= 5 && st.steps_per_tc <= 1e5, "[5, 1e5]");
+    require(prefix + "steps_per_tc", st.steps_per_tc, st.steps_per_tc > n_stable,
+            "> " + std::to_string(n_stable) +
+                " (explicit stability limit of velocity Verlet for this law: omega dt < 2(sqrt(1 + zeta^2) - zeta) "
+                "on the normal and tangential modes of pair and wall contacts)");
   }
   require("event_map_steps_per_tc", s.event_map_steps_per_tc,
           s.event_map_steps_per_tc >= 5 && s.event_map_steps_per_tc <= 1e5, "[5, 1e5]");

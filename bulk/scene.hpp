@@ -77,6 +77,10 @@ struct Scene {
   double base_velocity() const;   // U_0 = 2πAf
   double dt(const Stage& s) const;    // t_c/steps_per_tc of tc_contact
   double contact_time() const;    // t_c of tc_contact and the end rule
+  // The law's coefficients of one contact kind; the wall's take gamma_n_wall when it is given.
+  contact::ContactCoefficients coefficients(contact::ContactKind kind) const;
+  // The velocity unit of the outputs: U_0, or √(g d) = 1 for a still wall (U_0 = 0).
+  double velocity_unit() const;
   double wall_position(double t) const;
   double wall_velocity(double t) const;
   double wall_min() const;        // lowest and highest wall positions over a period

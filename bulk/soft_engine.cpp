@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -16,12 +17,8 @@ using contact::EndRule;
 // Set-up
 
 SoftEngine::SoftEngine(const Scene& scene, const Particles* initial) : scene_(scene) {
-  pair_c_ = contact::coefficients(scene_.law, ContactKind::pair);
-  wall_c_ = contact::coefficients(scene_.law, ContactKind::wall);
-  if (scene_.law.damping_input == contact::DampingInput::gamma_per_unit_mass && scene_.gamma_n_wall >= 0.0) {
-    wall_c_.gamma_n = scene_.gamma_n_wall;
-    wall_c_.gamma_t = scene_.law.gamma_t_ratio * wall_c_.gamma_n;
-  }
+  pair_c_ = scene_.coefficients(ContactKind::pair);
+  wall_c_ = scene_.coefficients(ContactKind::wall);
   const double d = scene_.law.diameter;
   search_.base_length = scene_.base_length;
   search_.skin = scene_.skin;
@@ -51,6 +48,41 @@ StageGrid SoftEngine::grid(int stage) const {
   g.sample_every = std::max(1L, std::lround(scene_.sample_interval / dt));
   g.max_chunk = 2000;
   return g;
+}
+
+namespace {
+std::string blow_up_cause(const Scene& s) {
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "; likely cause: the step is too large for k_n = %g (steps_per_tc too small) or k_n is too small for "
+                "these impact speeds (overlap ~ v_n/omega_0)",
+                s.law.k_n);
+  return text;
+}
+}  // namespace
+
+void SoftEngine::report_deep_overlap() const {
+  const std::string other = deep_overlap_j_ >= 0            ? "particle " + std::to_string(deep_overlap_j_)
+                            : deep_overlap_j_ == kBottomWall ? std::string("the bottom wall")
+                                                             : std::string("the top wall");
+  char text[256];
+  std::snprintf(text, sizeof text, "the bed blew up at t = %.9g: particle %d overlaps %s by %.4g d (more than %g d)",
+                deep_overlap_t_, deep_overlap_i_, other.c_str(), deep_overlap_ / scene_.law.diameter,
+                kMaxOverlapFraction);
+  throw BlowUp(text + blow_up_cause(scene_));
+}
+
+void SoftEngine::check_positions(double t) const {
+  const double d = scene_.law.diameter;
+  const double z_lo = scene_.wall_min() - d, z_hi = scene_.top_wall_height + d;
+  for (int i = 0; i < n_; ++i) {
+    const Vec3& x = x_[i];
+    if (std::isfinite(x.x) && std::isfinite(x.y) && x.z >= z_lo && x.z <= z_hi) continue;
+    char text[256];
+    std::snprintf(text, sizeof text, "the bed blew up at t = %.9g: particle %d is at (%g, %g, %g), %s", t, i, x.x, x.y,
+                  x.z, std::isfinite(x.x + x.y + x.z) ? "outside the box between the walls" : "not a finite position");
+    throw BlowUp(text + blow_up_cause(scene_));
+  }
 }
 
 void SoftEngine::rebuild_neighbors() {
@@ -217,6 +249,7 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
   const Vec3 weight{0.0, 0.0, -m * scene_.gravity};
   const Vec3 down{0.0, 0.0, -1.0}, up{0.0, 0.0, 1.0};
   const double H = scene_.top_wall_height;
+  const double deep_overlap = kMaxOverlapFraction * d, deep_r2 = (d - deep_overlap) * (d - deep_overlap);
 
   struct Ending {
     int id;
@@ -296,11 +329,17 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
     return moved_beyond(n_, &x_[0].x, &x_build_[0].x, half_skin2) ? 2.0 * half_skin2 : 0.0;
   };
 
+  // Deepest pair and bottom-wall overlaps of the chunk (a min per contact, no branch); the
+  // offending contact is looked for only if one is too deep.
+  double closest_r2 = std::numeric_limits<double>::infinity(), lowest_gap = closest_r2;
   for (long step = 0; step < steps; ++step) {
     const double max_disp2 = step == 0 ? kick_drift(std::false_type{}) : kick_drift(std::true_type{});
     ++clock.step_in_stage;
     clock.time = clock.stage_start_time + static_cast<double>(clock.step_in_stage) * dt;
-    if (max_disp2 > half_skin2) rebuild_neighbors();
+    if (max_disp2 > half_skin2) {
+      check_positions(clock.time);
+      rebuild_neighbors();
+    }
 
     // Forces at the new positions and half-step velocities.
     // Pair loop over the list entries directly (owner i, partner j): in a dilute bed most
@@ -317,6 +356,7 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
         continue;
       }
       const double r = std::sqrt(r2);
+      closest_r2 = std::min(closest_r2, r2);
       const contact::ContactState s{(-1.0 / r) * sep, d - r, v_[i] - v_[j], w_[i], w_[j]};
       if (!track(pairs_.touch[e], pairs_.record[e], pairs_.history[e], pair_c_, s, i, j, Vec3{})) continue;
       const contact::ContactForce cf = Law::evaluate(pair_c_, s, pairs_.history[e], dt);
@@ -338,6 +378,7 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
         if (wall_touch_[i] != kApart) separate(wall_touch_[i], wall_record_[i], wall_history_[i], i, kBottomWall);
         continue;
       }
+      lowest_gap = std::min(lowest_gap, gap);
       const contact::ContactState s{down, R - gap, v_[i] - v_wall, w_[i], Vec3{}};
       if (!track(wall_touch_[i], wall_record_[i], wall_history_[i], wall_c_, s, i, kBottomWall, v_wall)) continue;
       const contact::ContactForce cf = Law::evaluate(wall_c_, s, wall_history_[i], dt);
@@ -353,6 +394,8 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
           if (top_touch_[i] != kApart) separate(top_touch_[i], top_record_[i], top_history_[i], i, kTopWall);
           continue;
         }
+        if (R - gap > deep_overlap) [[unlikely]]
+          note_overlap(i, kTopWall, R - gap, clock.time);
         const contact::ContactState s{up, R - gap, v_[i], w_[i], Vec3{}};
         if (!track(top_touch_[i], top_record_[i], top_history_[i], wall_c_, s, i, kTopWall, Vec3{})) continue;
         const contact::ContactForce cf = Law::evaluate(wall_c_, s, top_history_[i], dt);
@@ -377,6 +420,15 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
       mark_overlapping_contacts();
     }
     ++clock.total_steps;
+    if (closest_r2 < deep_r2 || lowest_gap < R - deep_overlap || deep_overlap_i_ >= 0) [[unlikely]] {
+      for (int e = 0; e < n_entries; ++e) {
+        const double r = norm(x_[owner[e]] - x_[partner[e]] + pairs_.shift[e]);
+        if (r < d - deep_overlap) note_overlap(owner[e], partner[e], d - r, clock.time);
+      }
+      for (int i : wall_candidates_)
+        if (R - (x_[i].z - z_wall) > deep_overlap) note_overlap(i, kBottomWall, R - (x_[i].z - z_wall), clock.time);
+      if (deep_overlap_i_ >= 0) report_deep_overlap();
+    }
   }
   // Second half-kick of the chunk's last step (fix nve/sphere final_integrate).
   if (steps > 0) {

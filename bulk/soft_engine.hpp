@@ -13,6 +13,11 @@
 
 namespace stickslip::bulk {
 
+// An overlap deeper than this fraction of d stops the run (BlowUp): centres closer than d/2 are
+// outside what a linear spring-dashpot contact describes — a step too large for k_n, or k_n too
+// small for the impact speeds (overlap ≈ v_n/ω_0).
+inline constexpr double kMaxOverlapFraction = 0.5;
+
 class SoftEngine final : public Engine {
  public:
   // Starts from `initial`; with nullptr, an empty engine to be filled by read_state.
@@ -42,6 +47,20 @@ class SoftEngine final : public Engine {
   int open_contact(int i, int j, const Vec3& normal, const collision::BodyState& pre, const Vec3& slip, double t_start);
   void close_contact(int id, const collision::BodyState& post, double t_end, ContactLog& log);
   void mark_overlapping_contacts();
+  // Blow-up checks: the deepest overlap of a step is kept in the force loops (a min per touching
+  // contact) and, if too deep, its contact found and reported at the end of the step; positions
+  // are checked before every neighbour build (a non-finite or escaped particle would index
+  // outside the grid).
+  void note_overlap(int i, int j, double overlap, double t) {
+    if (deep_overlap_i_ < 0) {
+      deep_overlap_i_ = i;
+      deep_overlap_j_ = j;
+      deep_overlap_ = overlap;
+      deep_overlap_t_ = t;
+    }
+  }
+  [[noreturn]] void report_deep_overlap() const;
+  void check_positions(double t) const;
 
   Scene scene_;
   contact::ContactCoefficients pair_c_, wall_c_;
@@ -63,6 +82,8 @@ class SoftEngine final : public Engine {
   std::vector<int> free_active_;
   std::vector<int> active_list_;  // indices in use
   std::vector<int> opened_;       // contacts begun in the current step; empty between steps
+  int deep_overlap_i_ = -1, deep_overlap_j_ = -1;
+  double deep_overlap_ = 0.0, deep_overlap_t_ = 0.0;
   long builds_ = 0;
   double particle_steps_ = 0.0;
 };

@@ -9,7 +9,16 @@ void integrate_verlet(ImpactResult& r);     // verlet.cpp: fixed-step DEM veloci
 void integrate_reference(ImpactResult& r);  // reference.cpp: event-located closed-form pieces
 void integrate_cvode(ImpactResult& r);      // cvode.cpp: SUNDIALS CVODE with root finding
 
-// Smallest steps_per_tc for which velocity Verlet is stable on this contact (ω_max dt < 2).
+// Velocity Verlet with the damping force at the half-step velocity (the order of the bed and of
+// LAMMPS) on one mode x'' + γx' + ω²x = 0: u' = (1 − γdt)u − ω²dt x, x' = x + dt u' has
+// det = 1 − γdt and trace = 2 − γdt − ω²dt²; it is stable iff (ω dt)² + 2γ dt < 4, i.e.
+// ω dt < 2(√(1 + ζ²) − ζ) with ζ = γ/(2ω) (= 2 undamped). Returns that bound on ω dt.
+double verlet_max_stable_omega_dt(double damping_ratio);
+// Largest stable dt on a contact with coefficients c: the normal mode (ω_0 = √(k_n/m_eff), rate
+// γ_n) and, when μ > 0, the tangential one (mass m_eff Î/(1+Î): ω_t = ω_0 √(κ(1+Î)/Î), rate
+// γ_t (1+Î)/Î). One contact: a particle pressed by several at once has faster modes.
+double verlet_max_stable_dt(const contact::ContactCoefficients& c);
+// Smallest steps_per_tc for which velocity Verlet is stable on this contact (t_c / that dt).
 double verlet_min_steps_per_tc(const ImpactSetup& s);
 
 }  // namespace stickslip::collision

@@ -11,10 +11,25 @@ namespace stickslip::collision {
 
 using contact::ContactKind;
 
+double verlet_max_stable_omega_dt(double damping_ratio) {
+  const double z = damping_ratio;
+  return 2.0 / (std::sqrt(1.0 + z * z) + z);  // = 2(√(1+ζ²) − ζ), without the cancellation at large ζ
+}
+
+double verlet_max_stable_dt(const contact::ContactCoefficients& c) {
+  const double omega_n = std::sqrt(c.k_n / c.effective_mass);
+  double dt = verlet_max_stable_omega_dt(c.gamma_n / (2.0 * omega_n)) / omega_n;
+  if (c.mu > 0.0 && c.k_t > 0.0) {
+    const double mobility = (1.0 + contact::kInertiaFactor) / contact::kInertiaFactor;  // m_eff/m_t
+    const double omega_t = std::sqrt(c.k_t / c.effective_mass * mobility);
+    dt = std::min(dt, verlet_max_stable_omega_dt(c.gamma_t * mobility / (2.0 * omega_t)) / omega_t);
+  }
+  return dt;
+}
+
 double verlet_min_steps_per_tc(const ImpactSetup& s) {
   const auto ts = contact::timescales(s.law, s.contact);
-  const double omega_max = ts.omega_0 * std::max(1.0, s.law.mu > 0 ? ts.omega_t_over_omega_0 : 0.0);
-  return ts.contact_duration(s.law.end_rule) * omega_max / 2.0;
+  return ts.contact_duration(s.law.end_rule) / verlet_max_stable_dt(contact::coefficients(s.law, s.contact));
 }
 
 void integrate_verlet(ImpactResult& r) {
@@ -23,7 +38,7 @@ void integrate_verlet(ImpactResult& r) {
   if (r.settings.steps_per_tc <= n_min)
     throw contact::ParameterError("steps_per_tc", r.settings.steps_per_tc,
                                   "> " + std::to_string(n_min) +
-                                      " (explicit stability limit of velocity Verlet, omega_max dt < 2)");
+                                      " (explicit stability limit of velocity Verlet, omega dt < 2(sqrt(1 + zeta^2) - zeta) for the normal and tangential modes)");
   const auto c = contact::coefficients(s.law, s.contact);
   const bool pair = s.contact == ContactKind::pair;
   const double m = s.law.mass, R = 0.5 * s.law.diameter;

@@ -144,5 +144,24 @@ TEST(BedCliOutputs, AKillAtAnyMomentLeavesACompleteDirectory) {
   EXPECT_GT(killed_with_checkpoint, 0);
 }
 
+// k_n = 100 with checkpoints every 0.02: spheres falling from the lattice overlap by more than
+// d/2 after a few checkpoints. Exit 1 with the time, the particle and the cause; DIR keeps the
+// last good checkpoint, no summary.
+TEST(BedCliBlowUp, ABlowUpStopsWithAMessageAndKeepsTheLastGoodCheckpoint) {
+  const fs::path w = fresh_test_dir();
+  const auto r = run_stickslip({"bed", "--set", "law.k_n=100", "--set", "number_density=1", "--set",
+                                "checkpoint_interval=0.02", "--time", "2", "--out", "run", "--quiet", "--no-plots"},
+                               w);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "blew up at t = ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "particle")) << r.err;
+  EXPECT_TRUE(contains(r.err, "k_n")) << r.err;
+  EXPECT_TRUE(contains(r.err, "last good checkpoint")) << r.err;
+  ASSERT_EQ(files_in(w / "run"), std::set<std::string>{"checkpoint.bin"});
+  const Bed kept = read_checkpoint((w / "run").string());
+  EXPECT_GT(kept.clock().time, 0.0);
+  EXPECT_NO_THROW(check_blow_up(kept.scene(), Particles{kept.position(), kept.velocity(), kept.omega()}, kept.clock()));
+}
+
 }  // namespace
 }  // namespace stickslip::bulk
