@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -56,35 +57,72 @@ struct ProgressBar {
 
 }  // namespace
 
+namespace {
+
+// The command line with the repository's absolute prefix removed, so that committed outputs do
+// not record the machine's paths (bench/bed/... instead of /home/.../bench/bed/...).
+std::string relative_to_repository(std::string command) {
+  const std::string root = std::filesystem::path(STICKSLIP_SCRIPTS_DIR).parent_path().string() + "/";
+  for (std::size_t at = command.find(root); at != std::string::npos; at = command.find(root, at))
+    command.erase(at, root.size());
+  return command;
+}
+
+void require_path(const char* option, const std::optional<std::string>& value) {
+  if (value && value->empty()) throw contact::ParameterError(option, "\"\"", "a non-empty path");
+}
+
+}  // namespace
+
 int run_bed(const Invocation& inv, const BedOptions& o) {
   using namespace bulk;
-  if (!o.restart_dir.empty() && (!o.scene_file.empty() || !o.settings.empty() || o.time > 0))
-    throw contact::ParameterError("--restart", o.restart_dir,
+  namespace fs = std::filesystem;
+  require_path("--scene", o.scene_file);
+  require_path("--out", o.out_dir);
+  require_path("--restart", o.restart_dir);
+  require_path("--export-lammps", o.export_lammps);
+  if (o.time && !(std::isfinite(*o.time) && *o.time > 0))
+    throw contact::ParameterError("--time", *o.time, "> 0 (the total simulated time of the stage plan)");
+  if (o.stop_at && !(std::isfinite(*o.stop_at) && *o.stop_at > 0))
+    throw contact::ParameterError("--stop-at", *o.stop_at, "> 0 (a simulated time)");
+  if (o.restart_dir && (o.scene_file || !o.settings.empty() || o.time))
+    throw contact::ParameterError("--restart", *o.restart_dir,
                                   "alone: a restart continues the checkpoint's scene (no --scene, --set or --time)");
+  if (o.export_lammps) {
+    for (const std::string& f : {*o.export_lammps, *o.export_lammps + ".data"})
+      if (fs::is_directory(f)) throw contact::ParameterError("--export-lammps", *o.export_lammps,
+                                                             "a file path (" + f + " is a directory)");
+  }
   // Everything is validated, and the output directory locked, before any computation.
   Bed bed;
   bool restarted = false;
-  if (!o.restart_dir.empty()) {
-    bed = read_checkpoint(o.restart_dir);
+  if (o.restart_dir) {
+    bed = read_checkpoint(*o.restart_dir);
     restarted = true;
+    if (bed.finished())
+      throw contact::ParameterError("--restart", *o.restart_dir,
+                                    "an unfinished run: this run already finished (its summary.json stands; "
+                                    "start a new run to continue the simulation)");
+    if (o.stop_at && *o.stop_at <= bed.clock().time)
+      throw contact::ParameterError("--stop-at", *o.stop_at,
+                                    "a time after the checkpoint's t = " + std::to_string(bed.clock().time));
   } else {
-    Scene base = o.scene_file.empty() ? default_scene() : load_scene(o.scene_file);
+    Scene base = o.scene_file ? load_scene(*o.scene_file) : default_scene();
     nlohmann::json j = to_json(base);
     for (const auto& a : o.settings) apply_setting(j, a);
     Scene scene = scene_from_json(j);
-    if (o.time > 0) set_total_time(scene, o.time);
+    if (o.time) set_total_time(scene, *o.time);
     validate(scene);
     bed = Bed(scene);
   }
-  const std::string out = !o.out_dir.empty() ? o.out_dir : (!o.restart_dir.empty() ? o.restart_dir : "bed_out");
-  RunInfo info{inv.command_line, kVersion, 0.0, restarted};
-  if (!o.export_lammps.empty()) {
-    export_lammps(o.export_lammps, bed, info);
-    std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps.c_str(), o.export_lammps.c_str());
+  const std::string out = o.out_dir ? *o.out_dir : (o.restart_dir ? *o.restart_dir : "bed_out");
+  RunInfo info{relative_to_repository(inv.command_line), kVersion, 0.0, restarted};
+  if (o.export_lammps) {
+    export_lammps(*o.export_lammps, bed, info);
+    std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps->c_str(), o.export_lammps->c_str());
     return 0;
   }
-  const bool same_run = restarted && std::filesystem::path(out).lexically_normal() ==
-                                         std::filesystem::path(o.restart_dir).lexically_normal();
+  const bool same_run = restarted && fs::path(out).lexically_normal() == fs::path(*o.restart_dir).lexically_normal();
   const RunDirectory run_dir(out, same_run, o.force);
 
   ProgressBar bar;
@@ -98,7 +136,7 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
           run_dir.checkpoint(b);
           last_checkpoint = b.clock().time;
         },
-        o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar), o.stop_at);
+        o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar), o.stop_at.value_or(0.0));
   } catch (const BlowUp& e) {
     if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
     char kept[64];

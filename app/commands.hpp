@@ -1,5 +1,6 @@
 #pragma once
 // The stickslip subcommands, each a plain function of its options (CLI parsing lives in main.cpp).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,17 +28,19 @@ int run_precision(const Invocation& inv, const std::string& out_dir, bool plot);
 int run_default(const Invocation& inv);
 
 // `stickslip bed`: the vibrated-bed DEM (bed_command.cpp, bulk/README.md).
+// An option not given is empty; a given one is checked as given (an empty path, --time 0 or NaN
+// are refused by name, not taken for "not given").
 struct BedOptions {
-  std::string scene_file;                // --scene
-  std::string out_dir;                   // --out (default bed_out, or the restart directory)
-  double time = 0.0;                     // --time: total simulated time of the stage plan (0: the scene's)
-  std::vector<std::string> settings;     // --set key=value
-  std::string restart_dir;               // --restart DIR
-  double stop_at = 0.0;                  // --stop-at T: checkpoint and stop at simulated time T
-  std::string export_lammps;             // --export-lammps FILE
+  std::optional<std::string> scene_file;     // --scene
+  std::optional<std::string> out_dir;        // --out (default bed_out, or the restart directory)
+  std::optional<double> time;                // --time: total simulated time of the stage plan
+  std::vector<std::string> settings;         // --set key=value
+  std::optional<std::string> restart_dir;    // --restart DIR
+  std::optional<double> stop_at;             // --stop-at T: checkpoint and stop at simulated time T
+  std::optional<std::string> export_lammps;  // --export-lammps FILE
   bool no_plots = false;
   bool quiet = false;
-  bool force = false;                    // --force: replace an existing --out directory of another run
+  bool force = false;                        // --force: replace an existing --out directory of another run
 };
 int run_bed(const Invocation& inv, const BedOptions& options);
 

@@ -122,7 +122,7 @@ bool Bed::run(const std::function<void(const Bed&)>& on_checkpoint,
     check_state();
     if (stage.sample && clock_.step_in_stage % every == 0 && sampler_.samples < planned_samples_total) {
       const Particles& p = engine_->particles(clock_);
-      sampler_.add(p.position, p.velocity, p.spin, wall_z(), scene_.base_velocity(), scene_.law.diameter);
+      sampler_.add(p.position, p.velocity, p.spin, wall_z(), scene_.velocity_unit(), scene_.law.diameter);
     }
     if (clock_.time >= clock_.next_checkpoint - 1e-12 * std::max(1.0, clock_.time)) {
       clock_.next_checkpoint += scene_.checkpoint_interval;

@@ -58,8 +58,8 @@ void finish_contact(ActiveContact& a, const Scene& scene) {
   rec.e_n = r.e_n;
   rec.beta = r.beta;
   // measure_outcome gives energies in units of m|G|²; the paper's unit is m U_0².
-  const double u0 = scene.base_velocity();
-  const double to_paper = u0 > 0 ? (r.setup.speed * r.setup.speed) / (u0 * u0) : 1.0;
+  const double u0 = scene.velocity_unit();
+  const double to_paper = (r.setup.speed * r.setup.speed) / (u0 * u0);
   rec.delta_E = r.energy.delta_total * to_paper;
   rec.exchange = r.energy.exchange * to_paper;
   rec.theta = r.energy.theta;

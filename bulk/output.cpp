@@ -49,13 +49,13 @@ std::string metadata(const Bed& bed, const RunInfo& info) {
     << "# dt: " << stage_dt_text(s) << '\n'
     << "# N: " << s.particle_count() << '\n'
     << "# U_0: " << s.base_velocity() << " (2 pi A f)\n"
+    << (s.base_velocity() > 0 ? "" : "# velocity unit U = sqrt(g d) = 1 in place of U_0 (the wall is still)\n")
     << "# normalisation: v/U_0, Omega = d omega/(2 U_0), T_i = 1/2 <(v_i - <v_i>)^2>, "
        "T_R,i = (I_hat/2) <(Omega_i - <Omega_i>)^2>, I_hat = 2/5; z from the vibrating base\n"
     << "# scene: " << to_json(s).dump() << '\n';
   return o.str();
 }
 
-double safe(double v) { return std::isfinite(v) ? v : 0.0; }
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace
@@ -73,7 +73,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   p << meta << "# samples: " << st.samples << ", sampled_time: " << st.sampled_time << '\n'
     << "# columns: z [d] from the vibrating base (bin centre), count = particle-samples in the bin;\n"
     << "# *_err = standard error over the sampling blocks in which the bin is populated (blocks_populated; "
-       "empty where fewer than two)\n"
+       "empty where fewer than two); ratios empty where the denominator is 0\n"
     << "z,count,volume_fraction,T_x,T_y,T_z,T_Rx,T_Ry,T_Rz,T,T_R,T_x_over_T_Rx,T_y_over_T_Ry,T_z_over_T_Rz,T_over_T_R,"
        "mean_vx,mean_vy,mean_vz,mean_Omega_x,mean_Omega_y,mean_Omega_z,blocks_populated,volume_fraction_err,"
        "T_x_err,T_y_err,T_z_err,T_Rx_err,T_Ry_err,T_Rz_err\n";
@@ -81,7 +81,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   for (int k = 0; k < static_cast<int>(st.profile.size()); ++k)
     if (st.profile[k].count > 0) last = k;
   char line[1024];
-  for (int k = 0; k <= last; ++k) {
+  for (int k = 0; st.samples > 0 && k <= last; ++k) {
     const auto& r = st.profile[k];
     const double T = (r.T[0] + r.T[1] + r.T[2]) / 3.0, TR = (r.TR[0] + r.TR[1] + r.TR[2]) / 3.0;
     auto ratio = [](double a, double b) { return b > 0 ? a / b : std::nan(""); };
@@ -90,8 +90,18 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
                   r.z, r.count, r.volume_fraction, r.T[0], r.T[1], r.T[2], r.TR[0], r.TR[1], r.TR[2], T, TR,
                   ratio(r.T[0], r.TR[0]), ratio(r.T[1], r.TR[1]), ratio(r.T[2], r.TR[2]), ratio(T, TR), r.mean_v[0],
                   r.mean_v[1], r.mean_v[2], r.mean_omega[0], r.mean_omega[1], r.mean_omega[2]);
-    std::string row(line);
-    row.pop_back();  // the newline
+    std::string row;
+    {  // an undefined value (a ratio with T_R = 0) is an empty cell, never nan or inf
+      std::string cells(line);
+      cells.pop_back();  // the newline
+      std::size_t start = 0;
+      for (std::size_t comma = 0; comma != std::string::npos; start = comma + 1) {
+        comma = cells.find(',', start);
+        const std::string cell = cells.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (start) row += ',';
+        if (cell.find("nan") == std::string::npos && cell.find("inf") == std::string::npos) row += cell;
+      }
+    }
     const ProfileRow& e = st.profile_stderr[k];
     std::snprintf(line, sizeof line, ",%.0f", e.count);
     row += line;
@@ -136,17 +146,17 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   j["KE_R_stderr"] = num(st.KE_R_stderr);
   j["K_number_weighted"] = num(st.K_number_weighted);
   j["K_number_weighted_stderr"] = num(st.K_number_weighted_stderr);
-  j["bed_height"] = st.bed_height;
+  j["bed_height"] = num(st.bed_height);
   j["T_o_fit"] = num(st.T_o_fit);
   j["T_o_fit_stderr"] = num(st.T_o_fit_stderr);
-  j["T_o_fit_range"] = {st.fit_z_min, st.fit_z_max};
+  j["T_o_fit_range"] = {num(st.fit_z_min), num(st.fit_z_max)};
   j["T_o_eq6"] = num(st.T_o_eq6);
   j["T_o_eq7"] = num(st.T_o_eq7);
   j["T_o_eq8"] = num(st.T_o_eq8);
   j["U0_sq_over_T_o_fit"] = num(st.T_o_fit > 0 ? u0 * u0 / st.T_o_fit : std::nan(""));
   j["Nd2_one_minus_en2"] = s.number_density * (1 - s.law.e_n * s.law.e_n);
   j["T_Ro_over_T_o"] = num(st.T_Ro_over_T_o);
-  j["median_pair_beta"] = median_beta;
+  j["median_pair_beta"] = num(median_beta);
   const char* names[4] = {"delta_E", "E_exch", "theta", "beta"};
   for (int q = 0; q < 4; ++q)
     for (int k = 0; k < 3; ++k) j[std::string(names[q]) + "_q" + std::to_string(k + 1)] = num(cs.q[q][k]);
@@ -184,7 +194,14 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
       "T_o_fit is dimensional (units g d) from ln(volume fraction) = c - g z/T_o over T_o_fit_range; "
       "T_o_eq6..8 are the paper's eqs. (6)-(8) with the median binary pair beta",
       "contact quartiles are over recorded binary pair contacts; energies in m U_0^2"};
-  (void)safe;
+  if (st.samples == 0)
+    j["notes"].push_back("no samples: the sampling stages are shorter than sample_interval (or none samples); "
+                         "every profile statistic is null");
+  if (!std::isfinite(median_beta))
+    j["notes"].push_back("no contacts: no binary pair contact was recorded (max_contact_records = " +
+                         std::to_string(s.max_contact_records) + "), so median_pair_beta, T_o_eq7 and T_o_eq8 are null");
+  if (!(s.base_velocity() > 0))
+    j["notes"].push_back("U_0 = 0 (still wall): velocities are in units of sqrt(g d) = 1 instead of U_0");
 
   // beta_table.csv: the impact solver's β at the same integrator and dt (velocity Verlet at the
   // last sampling stage's t_c/N, averaged over 16 touch phases), pair and wall, for the plot of

@@ -24,7 +24,7 @@ Particles initial_particles(const Scene& scene) {
     p.position[k] = {(ix + 0.5) * spacing + free_gap * jitter(rng), (iy + 0.5) * spacing + free_gap * jitter(rng),
                      scene.wall_max() + R + free_gap + layer * scene.initial_spacing + free_gap * jitter(rng)};
   }
-  const double u0 = scene.base_velocity() > 0 ? scene.base_velocity() : 1.0;
+  const double u0 = scene.velocity_unit();
   Vec3 mean_v, mean_w;
   for (int k = 0; k < n; ++k) {
     p.velocity[k] = {gauss(rng), gauss(rng), gauss(rng)};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace stickslip::bulk {
@@ -180,7 +181,18 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
   st.samples = s.samples;
   st.sampled_time = static_cast<double>(s.samples) * sample_interval;
   st.profile = profile_of(s, scene, -1);
-  if (s.samples == 0) return st;
+  st.profile_stderr.assign(st.profile.size(), ProfileRow{});
+  for (std::size_t k = 0; k < st.profile.size(); ++k) st.profile_stderr[k].z = st.profile[k].z;
+  if (s.samples == 0) {  // nothing measured: every statistic undefined (null in summary.json)
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (double* v : {&st.bed_height, &st.KE_T, &st.KE_T_stderr, &st.KE_R, &st.KE_R_stderr, &st.K, &st.K_stderr,
+                      &st.K_number_weighted, &st.K_number_weighted_stderr, &st.T_o_fit, &st.T_o_fit_stderr,
+                      &st.fit_z_min, &st.fit_z_max, &st.T_o_eq7, &st.T_o_eq8, &st.T_Ro_over_T_o})
+      *v = nan;
+    const double u0 = scene.base_velocity(), e = scene.law.e_n;
+    st.T_o_eq6 = std::sqrt(2.0) * u0 * u0 / (std::numbers::pi * scene.number_density * (1.0 - e * e));
+    return st;
+  }
   // Bed height h: given, or the height below which 99% of the particle-samples lie.
   double total = 0;
   for (const auto& r : st.profile) total += r.count;

@@ -26,17 +26,6 @@ add_dependencies(test_bulk_cli stickslip)
 target_compile_definitions(test_bulk_cli PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"
                            STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/bulk_cli_tmp")
-# A bad --set value: clear error, non-zero exit, and no output directory left behind.
-add_test(NAME bed_cli_refuses_bad_set
-         COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.mu=-1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'mu' \"$1.err\" && test ! -e \"$1\""
-                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/bed_bad_set_out)
-add_test(NAME bed_cli_refuses_unknown_key
-         COMMAND sh -c "rm -rf \"$1\"; if \"$0\" bed --set law.muu=1 --out \"$1\" 2>\"$1.err\"; then exit 1; fi; grep -q 'law.muu' \"$1.err\" && test ! -e \"$1\""
-                 $<TARGET_FILE:stickslip> ${CMAKE_CURRENT_BINARY_DIR}/bed_bad_key_out)
-add_test(NAME bed_cli_restart_is_bitwise_identical
-         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bulk/restart_cli.sh $<TARGET_FILE:stickslip>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bulk/small_scene.json ${CMAKE_CURRENT_BINARY_DIR}/bed_restart_cli)
-
 # impact and table: bad input is refused by name, exit code 2, nothing written.
 add_test(NAME impact_cli_refuses_bad_restitution
          COMMAND sh -c "\"$0\" impact --kappa 0.5 --mu 1 --en 1.5 --angle 5 >\"$1.out\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'e_n = 1.5' \"$1.err\" && test ! -s \"$1.out\""

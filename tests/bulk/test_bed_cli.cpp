@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "bulk/bed.hpp"
@@ -161,6 +162,160 @@ TEST(BedCliBlowUp, ABlowUpStopsWithAMessageAndKeepsTheLastGoodCheckpoint) {
   const Bed kept = read_checkpoint((w / "run").string());
   EXPECT_GT(kept.clock().time, 0.0);
   EXPECT_NO_THROW(check_blow_up(kept.scene(), Particles{kept.position(), kept.velocity(), kept.omega()}, kept.clock()));
+}
+
+nlohmann::json summary_of(const fs::path& dir) { return nlohmann::json::parse(bed_cli::slurp(dir / "summary.json")); }
+
+bool has_note(const nlohmann::json& summary, const std::string& part) {
+  for (const auto& n : summary.at("notes"))
+    if (contains(n.get<std::string>(), part)) return true;
+  return false;
+}
+
+// A bad --set value or an unknown key: refused by name, exit 2, no output directory.
+TEST(BedCli, BadSettingsAreRefusedByNameWithNothingWritten) {
+  const fs::path w = fresh_test_dir();
+  for (const auto& [setting, name] : std::vector<std::pair<std::string, std::string>>{{"law.mu=-1", "mu"},
+                                                                                     {"law.muu=1", "law.muu"}}) {
+    const auto r = run_stickslip({"bed", "--set", setting, "--out", "run", "--quiet", "--no-plots"}, w);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "parameter " + name)) << r.err;
+    EXPECT_FALSE(fs::exists(w / "run"));
+    EXPECT_FALSE(fs::exists(w / "run.lock"));
+  }
+}
+
+// Run to the end vs stopped at 1.3 (as if killed after a checkpoint) and continued with
+// --restart: byte-identical checkpoints (the whole state) and contact records; a truncated
+// checkpoint is refused with nothing written.
+TEST(BedCli, ARestartIsBitwiseIdenticalAndATruncatedCheckpointIsRefused) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "full", "--quiet", "--no-plots"}, w).exit_code, 0);
+  ASSERT_EQ(
+      run_stickslip({"bed", "--scene", kScene, "--out", "split", "--quiet", "--no-plots", "--stop-at", "1.3"}, w).exit_code,
+      0);
+  EXPECT_EQ(files_in(w / "split"), std::set<std::string>{"checkpoint.bin"});
+  ASSERT_EQ(run_stickslip({"bed", "--restart", "split", "--quiet", "--no-plots"}, w).exit_code, 0);
+  EXPECT_EQ(bed_cli::slurp(w / "full" / "checkpoint.bin"), bed_cli::slurp(w / "split" / "checkpoint.bin"));
+  auto records = [](const fs::path& csv) {
+    std::string out;
+    std::istringstream lines(bed_cli::slurp(csv));
+    long n = 0;
+    for (std::string line; std::getline(lines, line);)
+      if (!line.empty() && line[0] != '#') out += line + "\n", ++n;
+    return std::make_pair(out, n);
+  };
+  const auto full = records(w / "full" / "contacts.csv"), split = records(w / "split" / "contacts.csv");
+  EXPECT_EQ(full.first, split.first);
+  EXPECT_GT(full.second, 10);
+  ASSERT_EQ(
+      run_stickslip({"bed", "--scene", kScene, "--out", "bad", "--quiet", "--no-plots", "--stop-at", "0.5"}, w).exit_code,
+      0);
+  const std::string bytes = bed_cli::slurp(w / "bad" / "checkpoint.bin");
+  std::ofstream(w / "bad" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes.substr(0, 1000);
+  const auto r = run_stickslip({"bed", "--restart", "bad", "--quiet", "--no-plots"}, w);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.err, "checkpoint")) << r.err;
+  EXPECT_EQ(files_in(w / "bad"), std::set<std::string>{"checkpoint.bin"});
+}
+
+// Defect 1: a plan whose sampling stages take no sample crashed in write_outputs (exit 139).
+TEST(BedCliDefects, ARunWithoutSamplesWritesNullStatisticsNotACrash) {
+  const fs::path w = fresh_test_dir();
+  for (const auto& extra : std::vector<std::vector<std::string>>{{"--time", "0.04"},
+                                                                 {"--time", "0.1", "--set", "sample_interval=100"}}) {
+    fs::remove_all(w / "run");
+    std::vector<std::string> args{"bed", "--out", "run", "--quiet", "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_stickslip(args, w);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = summary_of(w / "run");
+    EXPECT_EQ(j.at("samples"), 0);
+    EXPECT_TRUE(j.at("K").is_null());
+    EXPECT_TRUE(j.at("T_o_fit").is_null());
+    EXPECT_TRUE(has_note(j, "no samples"));
+  }
+}
+
+// Defect 9: values that were silently ignored are refused by name (exit 2), nothing written.
+TEST(BedCliDefects, BadOptionValuesAreRefusedByName) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "stopped", "--stop-at", "0.3", "--quiet", "--no-plots"}, w)
+                .exit_code,
+            0);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--time", "0"}, "--time"},          {{"--time", "-1"}, "--time"},
+      {{"--time", "nan"}, "--time"},        {{"--stop-at", "-1"}, "--stop-at"},
+      {{"--stop-at", "nan"}, "--stop-at"},  {{"--restart", ""}, "--restart"},
+      {{"--scene", ""}, "--scene"},         {{"--export-lammps", ""}, "--export-lammps"},
+      {{"--restart", "stopped", "--time", "-1"}, "--time"},
+  };
+  for (const auto& [extra, name] : cases) {
+    std::vector<std::string> args{"bed", "--out", "out", "--quiet", "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_stickslip(args, w);
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, name)) << r.err;
+    EXPECT_FALSE(fs::exists(w / "out")) << name;
+  }
+}
+
+// Defect 10: U_0 = 0 gave K = null and -nan/-inf cells; no contact records gave the −1 sentinel
+// as median β and eq. (7)/(8) computed from it.
+TEST(BedCliDefects, AStillWallAndNoContactRecordsGiveNoNaN) {
+  const fs::path w = fresh_test_dir();
+  for (const std::string still : {"frequency=0", "amplitude=0"}) {
+    fs::remove_all(w / "run");
+    const auto r = run_stickslip({"bed", "--scene", kScene, "--set", still, "--set", "max_contact_records=0", "--out",
+                                  "run", "--quiet", "--no-plots"},
+                                 w);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string profiles = bed_cli::slurp(w / "run" / "profiles.csv");
+    std::string data;
+    std::istringstream lines(profiles);
+    for (std::string line; std::getline(lines, line);)
+      if (!line.empty() && line[0] != '#') data += line + "\n";
+    EXPECT_FALSE(contains(data, "nan")) << still;
+    EXPECT_FALSE(contains(data, "inf")) << still;
+    const auto j = summary_of(w / "run");
+    EXPECT_TRUE(j.at("K").is_number()) << still;
+    EXPECT_TRUE(j.at("median_pair_beta").is_null()) << still;
+    EXPECT_TRUE(j.at("T_o_eq7").is_null());
+    EXPECT_TRUE(j.at("T_o_eq8").is_null());
+    EXPECT_TRUE(has_note(j, "no contacts"));
+  }
+}
+
+// Defect 12: restarting a finished run overwrote wall_seconds, the rate and the command.
+TEST(BedCliDefects, RestartingAFinishedRunIsRefusedAndLeavesItsSummary) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
+  const std::string before = bed_cli::slurp(w / "run" / "summary.json");
+  const auto r = run_stickslip({"bed", "--restart", "run", "--quiet", "--no-plots"}, w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "finished")) << r.err;
+  EXPECT_EQ(bed_cli::slurp(w / "run" / "summary.json"), before);
+}
+
+// Defect 12: outputs record paths inside the repository relative to it, not the machine's.
+TEST(BedCliDefects, TheRecordedCommandHasNoAbsoluteRepositoryPath) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
+  const std::string command = summary_of(w / "run").at("command");
+  EXPECT_FALSE(contains(command, STICKSLIP_SOURCE_DIR)) << command;
+  EXPECT_TRUE(contains(command, " tests/bulk/small_scene.json")) << command;
+  EXPECT_FALSE(contains(bed_cli::slurp(w / "run" / "profiles.csv"), STICKSLIP_SOURCE_DIR));
+}
+
+// Defect 7 (bed part): --export-lammps of a directory left d.data and .d.tmp behind.
+TEST(BedCliDefects, ExportLammpsToADirectoryIsRefusedAndWritesNothing) {
+  const fs::path w = fresh_test_dir();
+  fs::create_directory(w / "d");
+  const auto r = run_stickslip({"bed", "--scene", kScene, "--export-lammps", "d"}, w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "d is a directory")) << r.err;
+  EXPECT_EQ(listing(w), std::vector<std::string>{"d"});
+  EXPECT_TRUE(listing(w / "d").empty());
 }
 
 }  // namespace
