@@ -4,5 +4,5 @@ add_library(stickslip_bulk scene.cpp particles.cpp neighbor.cpp contacts.cpp con
             soft_engine.cpp engines.cpp checkpoint.cpp output.cpp
             lammps_export.cpp)
 target_link_libraries(stickslip_bulk PUBLIC stickslip_collision stickslip_contact stickslip_common
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json GSL::gsl)
 target_compile_definitions(stickslip_bulk PRIVATE STICKSLIP_BULK_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

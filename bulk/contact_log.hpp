@@ -20,7 +20,8 @@ struct ContactLog {
   }
   void keep(const ContactRecord& r) { records.push_back(r); }
 
-  // Median β of the recorded binary pair contacts; NaN when there are none (no β, not the smooth
+  // Median β of the recorded binary pair contacts (bulk::quantile at 1/2: the mean of the two
+  // middle values of an even count); NaN when there are none (no β, not the smooth
   // sphere's −1: eq. (7) must not silently become eq. (6)).
   double median_pair_beta() const;
 };

@@ -149,6 +149,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   j["bed_height"] = num(st.bed_height);
   j["T_o_fit"] = num(st.T_o_fit);
   j["T_o_fit_stderr"] = num(st.T_o_fit_stderr);
+  j["T_o_fit_counting_stderr"] = num(st.T_o_fit_counting_stderr);
   j["T_o_fit_range"] = {num(st.fit_z_min), num(st.fit_z_max)};
   j["T_o_eq6"] = num(st.T_o_eq6);
   j["T_o_eq7"] = num(st.T_o_eq7);

@@ -6,6 +6,9 @@
 #include <limits>
 #include <numbers>
 
+#include <gsl/gsl_fit.h>
+#include <gsl/gsl_statistics_double.h>
+
 namespace stickslip::bulk {
 
 void Sampler::init(const Scene& s, long planned_samples) {
@@ -107,37 +110,41 @@ HeightAverage height_average(const std::vector<ProfileRow>& rows, double h) {
   return out;
 }
 
-// Weighted least squares of ln φ on z over [lo, hi]; returns the slope (NaN if too few bins).
-double log_slope(const std::vector<ProfileRow>& rows, int lo, int hi) {
-  double sw = 0, sz = 0, sy = 0, szz = 0, szy = 0;
-  int used = 0;
+// Weighted least squares of ln φ on z over [lo, hi] (gsl_fit_wlinear), weight = the bin's count:
+// for counts of independent samples var(ln n) ≈ 1/n, so the weights are inverse variances and
+// the fit's covariance gives the slope's counting-statistics variance. NaN if fewer than 3 bins.
+struct LogSlope {
+  double slope = std::numeric_limits<double>::quiet_NaN();
+  double variance = std::numeric_limits<double>::quiet_NaN();
+};
+LogSlope log_slope(const std::vector<ProfileRow>& rows, int lo, int hi) {
+  std::vector<double> z, w, y;
   for (int k = lo; k <= hi; ++k) {
     const auto& r = rows[k];
     if (r.count <= 0 || r.volume_fraction <= 0) continue;
-    const double w = r.count, y = std::log(r.volume_fraction);
-    sw += w;
-    sz += w * r.z;
-    sy += w * y;
-    szz += w * r.z * r.z;
-    szy += w * r.z * y;
-    ++used;
+    z.push_back(r.z);
+    w.push_back(r.count);
+    y.push_back(std::log(r.volume_fraction));
   }
-  if (used < 3) return std::nan("");
-  const double det = sw * szz - sz * sz;
-  return det > 0 ? (sw * szy - sz * sy) / det : std::nan("");
+  LogSlope out;
+  if (z.size() < 3) return out;
+  double c0, c1, cov00, cov01, cov11, chisq;
+  if (gsl_fit_wlinear(z.data(), 1, w.data(), 1, y.data(), 1, z.size(), &c0, &c1, &cov00, &cov01, &cov11, &chisq) != 0)
+    return out;
+  out.slope = c1;
+  out.variance = cov11;
+  return out;
 }
 
+// Mean and standard error of the mean, s/√n with the n − 1 sample standard deviation
+// (gsl_stats_mean, gsl_stats_sd); the error is 0 below two values.
 void mean_stderr(const std::vector<double>& x, double& mean, double& stderr_out) {
   mean = 0;
   stderr_out = 0;
   if (x.empty()) return;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
+  mean = gsl_stats_mean(x.data(), 1, x.size());
   if (x.size() < 2) return;
-  double var = 0;
-  for (double v : x) var += (v - mean) * (v - mean);
-  var /= static_cast<double>(x.size() - 1);
-  stderr_out = std::sqrt(var / static_cast<double>(x.size()));
+  stderr_out = gsl_stats_sd_m(x.data(), 1, x.size(), mean) / std::sqrt(static_cast<double>(x.size()));
 }
 
 // Per bin and field, the standard error of the block values: over the blocks where the bin is
@@ -187,6 +194,7 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (double* v : {&st.bed_height, &st.KE_T, &st.KE_T_stderr, &st.KE_R, &st.KE_R_stderr, &st.K, &st.K_stderr,
                       &st.K_number_weighted, &st.K_number_weighted_stderr, &st.T_o_fit, &st.T_o_fit_stderr,
+                      &st.T_o_fit_counting_stderr,
                       &st.fit_z_min, &st.fit_z_max, &st.T_o_eq7, &st.T_o_eq8, &st.T_Ro_over_T_o})
       *v = nan;
     const double u0 = scene.base_velocity(), e = scene.law.e_n;
@@ -231,8 +239,10 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
   st.fit_z_min = st.profile[lo].z;
   st.fit_z_max = st.profile[hi].z;
   const double g = scene.gravity;
-  const double slope = log_slope(st.profile, lo, hi);
-  st.T_o_fit = slope < 0 ? -g / slope : std::nan("");
+  const LogSlope fit = log_slope(st.profile, lo, hi);
+  st.T_o_fit = fit.slope < 0 ? -g / fit.slope : std::nan("");
+  // T_o = −g/slope: σ_T = g σ_slope/slope².
+  st.T_o_fit_counting_stderr = fit.slope < 0 ? g * std::sqrt(fit.variance) / (fit.slope * fit.slope) : std::nan("");
   {
     double wsum = 0, ratio = 0;
     for (int k = lo; k <= hi; ++k) {
@@ -257,7 +267,7 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
     ker.push_back(h.ke_r);
     if (h.ke_r > 0) k.push_back(h.ke_t / h.ke_r);
     if (s.totals[b * 3 + 2] > 0) kn.push_back(s.totals[b * 3 + 1] / s.totals[b * 3 + 2]);
-    const double sl = log_slope(rows, lo, hi);
+    const double sl = log_slope(rows, lo, hi).slope;
     if (sl < 0) to.push_back(-g / sl);
   }
   st.blocks_used = static_cast<int>(ket.size());
@@ -279,21 +289,17 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
 }
 
 namespace {
-// Quartiles by linear interpolation (type 7); x is reordered.
+// Quartiles (gsl_stats_quantile_from_sorted_data: linear interpolation at f(n − 1)); x is sorted.
 void quartiles(std::vector<double>& x, double out[3]) {
-  if (x.empty()) {
-    out[0] = out[1] = out[2] = std::nan("");
-    return;
-  }
-  std::sort(x.begin(), x.end());
-  for (int q = 1; q <= 3; ++q) {
-    const double pos = 0.25 * q * static_cast<double>(x.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(pos);
-    const double frac = pos - static_cast<double>(i);
-    out[q - 1] = i + 1 < x.size() ? x[i] * (1 - frac) + x[i + 1] * frac : x[i];
-  }
+  for (int q = 1; q <= 3; ++q) out[q - 1] = quantile(x, 0.25 * q);
 }
 }  // namespace
+
+double quantile(std::vector<double>& x, double f) {
+  if (x.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(x.begin(), x.end());
+  return gsl_stats_quantile_from_sorted_data(x.data(), 1, x.size(), f);
+}
 
 ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, long contacts) {
   ContactStatistics cs;

@@ -57,7 +57,10 @@ struct BedStatistics {
   double K = 0, K_stderr = 0;           // KE_T/KE_R
   double K_number_weighted = 0, K_number_weighted_stderr = 0;  // Σ½|v|²/Σ(Î/2)|Ω|² over particles
   // T_o (dimensional, g d units; = ⟨v_z²⟩ of the barometric tail) from ln φ = c − g z/T_o.
-  double T_o_fit = 0, T_o_fit_stderr = 0, fit_z_min = 0, fit_z_max = 0;
+  // T_o_fit_stderr: over the sampling blocks (holds the time correlation of the samples);
+  // T_o_fit_counting_stderr: from the weighted fit's covariance, as if every sample were
+  // independent (a lower bound in a bed; the error of independent draws).
+  double T_o_fit = 0, T_o_fit_stderr = 0, T_o_fit_counting_stderr = 0, fit_z_min = 0, fit_z_max = 0;
   double T_o_eq6 = 0;   // √2 U_0²/(π Nd²(1 − e_n²))
   double T_o_eq7 = 0;   // √2 U_0²/(π Nd²[(1 − e_n²) + (1 − β²)]), β = median binary pair β
   double T_o_eq8 = 0;   // with Î/(1+Î)(1 − β²) + (T_R,o/T_o)(1 − β²)/(1+Î)
@@ -72,6 +75,11 @@ struct ContactStatistics {
   double gross_sliding_fraction = 0, sticking_fraction = 0, stick_slip_fraction = 0;  // binary contacts
   long pair_binary = 0;
 };
+
+// The f-quantile of x (0 <= f <= 1) by linear interpolation between order statistics at f(n − 1)
+// (gsl_stats_quantile_from_sorted_data); x is sorted in place; NaN when empty. The one definition
+// of a median and quartiles in bulk/ (median β of the contact log, contact quartiles).
+double quantile(std::vector<double>& x, double f);
 
 BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interval, double median_beta);
 ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, long contacts);

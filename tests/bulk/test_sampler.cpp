@@ -1,0 +1,77 @@
+// The sampler on synthetic data of known statistics: a barometric tail φ ∝ exp(−g z/T_o) with
+// independent heights from an exponential distribution of mean T_o/g and Gaussian velocities.
+#include <gtest/gtest.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "bulk/sampler.hpp"
+
+namespace stickslip::bulk {
+namespace {
+
+struct Draw {
+  double T_o_fit, counting_stderr, T_z_bin0, count_bin0;
+};
+
+// `samples` configurations of `n` independent particles above a wall at z_w = 0.3.
+Draw synthetic_bed(unsigned long seed, double T_o, double sigma_v, int n, int samples) {
+  Scene s = default_scene();
+  s.top_wall_height = 200.0;
+  s.bin_width = 0.5;
+  s.blocks = 4;
+  Sampler sampler;
+  sampler.init(s, samples);
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), seed);
+  const double z_wall = 0.3, g = s.gravity;
+  std::vector<Vec3> x(n), v(n), w(n);
+  for (int k = 0; k < samples; ++k) {
+    for (int i = 0; i < n; ++i) {
+      x[i] = {0.0, 0.0, z_wall + gsl_ran_exponential(rng.get(), T_o / g)};
+      v[i] = {gsl_ran_gaussian(rng.get(), sigma_v), gsl_ran_gaussian(rng.get(), sigma_v),
+              gsl_ran_gaussian(rng.get(), sigma_v)};
+      w[i] = {gsl_ran_gaussian(rng.get(), 1.0), 0.0, 0.0};
+    }
+    sampler.add(x, v, w, z_wall, s.velocity_unit(), 1.0);
+  }
+  const BedStatistics st = analyse(sampler, s, s.sample_interval, 0.5);
+  return {st.T_o_fit, st.T_o_fit_counting_stderr, st.profile[0].T[2], st.profile[0].count};
+}
+
+// ln φ = c − g z/T_o: the weighted fit recovers T_o within its stated (counting) error, and that
+// error is honest: over 30 seeds the scatter of T_o_fit matches it (χ²/dof near 1).
+TEST(Sampler, FitOfASyntheticBarometricTailRecoversT_oWithinItsStatedError) {
+  const double T_o = 4.0, sigma_v = 1.3;
+  const int seeds = 30;
+  double chi2 = 0, mean_err = 0;
+  for (int k = 0; k < seeds; ++k) {
+    const Draw d = synthetic_bed(1000 + k, T_o, sigma_v, 400, 100);
+    ASSERT_GT(d.counting_stderr, 0.0);
+    EXPECT_LT(std::abs(d.T_o_fit - T_o), 4.0 * d.counting_stderr) << "seed " << k;
+    chi2 += std::pow((d.T_o_fit - T_o) / d.counting_stderr, 2);
+    mean_err += d.counting_stderr / seeds;
+    // T_z = ½⟨v_z²⟩/U_0² in the lowest bin, within 4 of its standard errors T √(2/count).
+    const double u0 = default_scene().base_velocity(), T_z = 0.5 * sigma_v * sigma_v / (u0 * u0);
+    EXPECT_NEAR(d.T_z_bin0, T_z, 4.0 * T_z * std::sqrt(2.0 / d.count_bin0));
+  }
+  EXPECT_LT(mean_err, 0.05 * T_o);  // the test has power
+  // χ² with 30 degrees of freedom: 99.8% within [12, 59].
+  EXPECT_GT(chi2, 12.0);
+  EXPECT_LT(chi2, 59.0);
+}
+
+// The one median and quartile definition: linear interpolation at f(n − 1).
+TEST(Sampler, QuantilesInterpolateBetweenOrderStatistics) {
+  std::vector<double> x{4.0, 1.0, 3.0, 2.0};
+  EXPECT_DOUBLE_EQ(quantile(x, 0.5), 2.5);  // even count: the mean of the two middle values
+  EXPECT_DOUBLE_EQ(quantile(x, 0.25), 1.75);
+  std::vector<double> none;
+  EXPECT_TRUE(std::isnan(quantile(none, 0.5)));
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
