@@ -1,7 +1,10 @@
 #include "bulk/particles.hpp"
 
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
 #include <cmath>
-#include <random>
+#include <memory>
 
 namespace stickslip::bulk {
 
@@ -10,9 +13,14 @@ Particles initial_particles(const Scene& scene) {
   const double L = scene.base_length, d = scene.law.diameter, R = 0.5 * d;
   const int per_row = static_cast<int>(std::floor(L / scene.initial_spacing));
   const double spacing = L / per_row;
-  std::mt19937_64 rng(scene.seed);
-  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  // GSL's MT19937 with gsl_rng_uniform and gsl_ran_gaussian: fully specified algorithms, so the
+  // same seed gives the same state with any compiler and standard library (std::*_distribution
+  // are implementation-defined).
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> generator(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(generator.get(), static_cast<unsigned long>(scene.seed));
+  gsl_rng* rng = generator.get();
+  auto jitter = [&](gsl_rng* r) { return gsl_rng_uniform(r) - 0.5; };  // [−1/2, 1/2)
+  auto gauss = [&](gsl_rng* r) { return gsl_ran_gaussian(r, 1.0); };
   Particles p;
   p.position.resize(n);
   p.velocity.assign(n, Vec3{});

@@ -16,7 +16,8 @@ struct Particles {
 
 // The initial state of `scene`: a jittered lattice above the wall's highest position, Gaussian
 // velocities of zero mean and rms speed initial_speed·U_0, Gaussian spins of zero mean scaled so
-// that KE_T/KE_R = initial_energy_ratio (none when μ = 0).
+// that KE_T/KE_R = initial_energy_ratio (none when μ = 0). Drawn from GSL's MT19937 seeded with
+// scene.seed (gsl_rng_uniform, gsl_ran_gaussian): the same on every platform.
 Particles initial_particles(const Scene& scene);
 
 }  // namespace stickslip::bulk

@@ -353,6 +353,8 @@ void validate(const Scene& s) {
   require("fit_min_fraction", s.fit_min_fraction, s.fit_min_fraction > 0 && s.fit_min_fraction < 1, "(0, 1)");
   require("fit_min_count", double(s.fit_min_count), s.fit_min_count >= 1, ">= 1");
   require("max_contact_records", double(s.max_contact_records), s.max_contact_records >= 0, ">= 0");
+  // GSL's MT19937 takes the low 32 bits of its seed and maps 0 to 4357: only [1, 2^32 − 1] is unique.
+  require("seed", static_cast<double>(s.seed), s.seed >= 1 && s.seed <= 0xffffffffULL, "[1, 4294967295]");
   require("checkpoint_interval", s.checkpoint_interval, s.checkpoint_interval >= 0, ">= 0 (0: only at the end)");
 }
 

@@ -1,8 +1,10 @@
 // Physics and bookkeeping tests of the vibrated bed (bulk/), small scenes at small k_n.
 #include <gtest/gtest.h>
+#include <gsl/gsl_rng.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <nlohmann/json.hpp>
 
@@ -156,6 +158,28 @@ TEST(BedRun, SameSeedSameStateDifferentSeedDifferentState) {
   Bed c(s);
   c.run({}, {});
   EXPECT_NE(first_difference(a.serialize(), c.serialize()), -1);
+}
+
+// Portable determinism: the initial state comes from GSL's MT19937 (its own reference: the 1000th
+// output for seed 4357 is 1186927261) through gsl_rng_uniform, the same on every platform — the
+// first particle's x jitter is the first uniform draw of the scene's seed.
+TEST(BedRun, TheInitialStateIsDrawnFromGslMt19937) {
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), 4357);
+  unsigned long value = 0;
+  for (int k = 0; k < 1000; ++k) value = gsl_rng_get(rng.get());
+  EXPECT_EQ(value, 1186927261ul);
+  Scene s = small_scene(0.5, 0.9, 0.5, 1.0);
+  s.seed = 12345;
+  const Particles p = initial_particles(s);
+  gsl_rng_set(rng.get(), 12345);
+  const int per_row = static_cast<int>(std::floor(s.base_length / s.initial_spacing));
+  const double spacing = s.base_length / per_row, free_gap = 0.5 * (s.initial_spacing - s.law.diameter);
+  EXPECT_EQ(p.position[0].x, 0.5 * spacing + free_gap * (gsl_rng_uniform(rng.get()) - 0.5));
+  EXPECT_EQ(p.position[0].y, 0.5 * spacing + free_gap * (gsl_rng_uniform(rng.get()) - 0.5));
+  // A seed outside GSL's 32-bit range would alias another: refused.
+  s.seed = 1ull << 32;
+  EXPECT_THROW(validate(s), contact::ParameterError);
 }
 
 // Run to T versus run to T/2, checkpoint, restore, run to T: bitwise the same state (positions,
