@@ -72,6 +72,18 @@ void SoftEngine::report_deep_overlap() const {
   throw BlowUp(text + blow_up_cause(scene_));
 }
 
+void SoftEngine::check_overlaps(double t) {
+  const double d = scene_.law.diameter, R = 0.5 * d, deep = kMaxOverlapFraction * d;
+  for (std::size_t e = 0; e < pairs_.size(); ++e) {
+    const double r = norm(x_[pairs_.owner[e]] - x_[pairs_.partner[e]] + pairs_.shift[e]);
+    if (d - r > deep) note_overlap(pairs_.owner[e], pairs_.partner[e], d - r, t);
+  }
+  const double z_wall = scene_.wall_position(t);
+  for (int i : wall_candidates_)
+    if (R - (x_[i].z - z_wall) > deep) note_overlap(i, kBottomWall, R - (x_[i].z - z_wall), t);
+  if (deep_overlap_i_ >= 0) report_deep_overlap();
+}
+
 void SoftEngine::check_positions(double t) const {
   const double d = scene_.law.diameter;
   const double z_lo = scene_.wall_min() - d, z_hi = scene_.top_wall_height + d;
@@ -249,7 +261,7 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
   const Vec3 weight{0.0, 0.0, -m * scene_.gravity};
   const Vec3 down{0.0, 0.0, -1.0}, up{0.0, 0.0, 1.0};
   const double H = scene_.top_wall_height;
-  const double deep_overlap = kMaxOverlapFraction * d, deep_r2 = (d - deep_overlap) * (d - deep_overlap);
+  const double deep_overlap = kMaxOverlapFraction * d;  // top wall (its loop is rare); see check_overlaps
 
   struct Ending {
     int id;
@@ -329,15 +341,13 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
     return moved_beyond(n_, &x_[0].x, &x_build_[0].x, half_skin2) ? 2.0 * half_skin2 : 0.0;
   };
 
-  // Deepest pair and bottom-wall overlaps of the chunk (a min per contact, no branch); the
-  // offending contact is looked for only if one is too deep.
-  double closest_r2 = std::numeric_limits<double>::infinity(), lowest_gap = closest_r2;
   for (long step = 0; step < steps; ++step) {
     const double max_disp2 = step == 0 ? kick_drift(std::false_type{}) : kick_drift(std::true_type{});
     ++clock.step_in_stage;
     clock.time = clock.stage_start_time + static_cast<double>(clock.step_in_stage) * dt;
     if (max_disp2 > half_skin2) {
       check_positions(clock.time);
+      check_overlaps(clock.time);
       rebuild_neighbors();
     }
 
@@ -356,7 +366,6 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
         continue;
       }
       const double r = std::sqrt(r2);
-      closest_r2 = std::min(closest_r2, r2);
       const contact::ContactState s{(-1.0 / r) * sep, d - r, v_[i] - v_[j], w_[i], w_[j]};
       if (!track(pairs_.touch[e], pairs_.record[e], pairs_.history[e], pair_c_, s, i, j, Vec3{})) continue;
       const contact::ContactForce cf = Law::evaluate(pair_c_, s, pairs_.history[e], dt);
@@ -378,7 +387,6 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
         if (wall_touch_[i] != kApart) separate(wall_touch_[i], wall_record_[i], wall_history_[i], i, kBottomWall);
         continue;
       }
-      lowest_gap = std::min(lowest_gap, gap);
       const contact::ContactState s{down, R - gap, v_[i] - v_wall, w_[i], Vec3{}};
       if (!track(wall_touch_[i], wall_record_[i], wall_history_[i], wall_c_, s, i, kBottomWall, v_wall)) continue;
       const contact::ContactForce cf = Law::evaluate(wall_c_, s, wall_history_[i], dt);
@@ -420,16 +428,10 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
       mark_overlapping_contacts();
     }
     ++clock.total_steps;
-    if (closest_r2 < deep_r2 || lowest_gap < R - deep_overlap || deep_overlap_i_ >= 0) [[unlikely]] {
-      for (int e = 0; e < n_entries; ++e) {
-        const double r = norm(x_[owner[e]] - x_[partner[e]] + pairs_.shift[e]);
-        if (r < d - deep_overlap) note_overlap(owner[e], partner[e], d - r, clock.time);
-      }
-      for (int i : wall_candidates_)
-        if (R - (x_[i].z - z_wall) > deep_overlap) note_overlap(i, kBottomWall, R - (x_[i].z - z_wall), clock.time);
-      if (deep_overlap_i_ >= 0) report_deep_overlap();
-    }
+    if (deep_overlap_i_ >= 0) [[unlikely]]
+      report_deep_overlap();
   }
+  check_overlaps(clock.time);
   // Second half-kick of the chunk's last step (fix nve/sphere final_integrate).
   if (steps > 0) {
     kick_final(n3, kick_v, &v_[0].x, &f_[0].x);

@@ -13,7 +13,8 @@
 
 namespace stickslip::bulk {
 
-// An overlap deeper than this fraction of d stops the run (BlowUp): centres closer than d/2 are
+// An overlap deeper than this fraction of d, found at a neighbour build or a chunk's end, stops
+// the run (BlowUp): centres closer than d/2 are
 // outside what a linear spring-dashpot contact describes — a step too large for k_n, or k_n too
 // small for the impact speeds (overlap ≈ v_n/ω_0).
 inline constexpr double kMaxOverlapFraction = 0.5;
@@ -47,10 +48,10 @@ class SoftEngine final : public Engine {
   int open_contact(int i, int j, const Vec3& normal, const collision::BodyState& pre, const Vec3& slip, double t_start);
   void close_contact(int id, const collision::BodyState& post, double t_end, ContactLog& log);
   void mark_overlapping_contacts();
-  // Blow-up checks: the deepest overlap of a step is kept in the force loops (a min per touching
-  // contact) and, if too deep, its contact found and reported at the end of the step; positions
-  // are checked before every neighbour build (a non-finite or escaped particle would index
-  // outside the grid).
+  // Blow-up checks, outside the force loops (a test there cost 5% of the bed's speed): overlaps
+  // (pair, bottom wall) at every neighbour build and at the end of every chunk (<= max_chunk
+  // steps), the top wall's in its rare loop; positions before every neighbour build (a
+  // non-finite or escaped particle would index outside the grid).
   void note_overlap(int i, int j, double overlap, double t) {
     if (deep_overlap_i_ < 0) {
       deep_overlap_i_ = i;
@@ -59,8 +60,9 @@ class SoftEngine final : public Engine {
       deep_overlap_t_ = t;
     }
   }
-  [[noreturn]] void report_deep_overlap() const;
-  void check_positions(double t) const;
+  [[noreturn, gnu::cold, gnu::noinline]] void report_deep_overlap() const;
+  [[gnu::noinline]] void check_positions(double t) const;
+  [[gnu::noinline]] void check_overlaps(double t);
 
   Scene scene_;
   contact::ContactCoefficients pair_c_, wall_c_;

@@ -102,12 +102,12 @@ TEST(BedCliOutputs, ASecondConcurrentRunIntoTheSameDirectoryIsRefused) {
             0);
 }
 
-// SIGKILL at many moments of a run that checkpoints every 0.01 time units: DIR is at every moment
+// SIGKILL at many moments of a run that checkpoints every 0.02 time units: DIR is at every moment
 // absent or complete (only checkpoint.bin, valid; or the finished set), plus at most one temporary
 // sibling; a restart removes the temporaries and finishes bitwise as the uninterrupted run.
 TEST(BedCliOutputs, AKillAtAnyMomentLeavesACompleteDirectory) {
   const fs::path w = fresh_test_dir();
-  const std::vector<std::string> run_args{"bed",    "--scene", kScene,    "--set",   "checkpoint_interval=0.01",
+  const std::vector<std::string> run_args{"bed",    "--scene", kScene,    "--set",   "checkpoint_interval=0.02",
                                           "--quiet", "--no-plots"};
   auto args_out = [&](const std::string& out) {
     auto a = run_args;
