@@ -2,6 +2,7 @@
 // The stickslip subcommands. Each file registers its own options on the command line (add_*) and
 // runs as a plain function of them (run_*); main.cpp only dispatches.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,17 +43,19 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot);
 int run_default(const Provenance& inv);
 
 // `stickslip bed`: the vibrated-bed DEM (options: bed_options.cpp; run: bed_command.cpp; bulk/README.md).
+// An option not given is empty; a given one is checked as given (an empty path, --time 0 or NaN
+// are refused by name, not taken for "not given").
 struct BedOptions {
-  std::string scene_file;                // --scene
-  std::string out_dir;                   // --out (default bed_out, or the restart directory)
-  double time = 0.0;                     // --time: total simulated time of the stage plan (0: the scene's)
-  std::vector<std::string> settings;     // --set key=value
-  std::string restart_dir;               // --restart DIR
-  double stop_at = 0.0;                  // --stop-at T: checkpoint and stop at simulated time T
-  std::string export_lammps;             // --export-lammps FILE
+  std::optional<std::string> scene_file;     // --scene
+  std::optional<std::string> out_dir;        // --out (default bed_out, or the restart directory)
+  std::optional<double> time;                // --time: total simulated time of the stage plan
+  std::vector<std::string> settings;         // --set key=value
+  std::optional<std::string> restart_dir;    // --restart DIR
+  std::optional<double> stop_at;             // --stop-at T: checkpoint and stop at simulated time T
+  std::optional<std::string> export_lammps;  // --export-lammps FILE
   bool no_plots = false;
   bool quiet = false;
-  bool force = false;                    // --force: replace the outputs of another run in --out
+  bool force = false;                        // --force: replace an existing --out directory of another run
 };
 Subcommand add_bed(CLI::App& app);
 int run_bed(const Invocation& inv, const BedOptions& options);

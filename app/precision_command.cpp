@@ -144,7 +144,7 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) 
       o << buf;
     }
   }
-  write_file_atomic(csv, o.str());
+  files::write_file_atomic(csv, o.str());
   std::fprintf(stderr, "precision: wrote %s\n", csv.string().c_str());
   if (plot) {
     const auto png = std::filesystem::path(out_dir) / "precision.png";

@@ -20,7 +20,9 @@ struct ContactLog {
   }
   void keep(const ContactRecord& r) { records.push_back(r); }
 
-  // Median β of the recorded binary pair contacts; −1 when there are none.
+  // Median β of the recorded binary pair contacts (bulk::quantile at 1/2: the mean of the two
+  // middle values of an even count); NaN when there are none (no β, not the smooth
+  // sphere's −1: eq. (7) must not silently become eq. (6)).
   double median_pair_beta() const;
 };
 

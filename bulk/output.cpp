@@ -24,41 +24,6 @@ namespace stickslip::bulk {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-void write_file_atomic(const std::string& path, const std::string& bytes) {
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp");
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    throw std::runtime_error("cannot sync " + tmp.string() + ": " + std::strerror(errno));
-  if (std::rename(tmp.c_str(), target.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp.string() + ": " + std::strerror(errno));
-  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 namespace {
 
 std::string metadata(const Bed& bed, const RunInfo& info) {
@@ -73,13 +38,13 @@ std::string metadata(const Bed& bed, const RunInfo& info) {
     << "# dt: " << bed.engine().time_step_text() << '\n'
     << "# N: " << s.particle_count() << '\n'
     << "# U_0: " << s.base_velocity() << " (2 pi A f)\n"
+    << (s.base_velocity() > 0 ? "" : "# velocity unit U = sqrt(g d) = 1 in place of U_0 (the wall is still)\n")
     << "# normalisation: v/U_0, Omega = d omega/(2 U_0), T_i = 1/2 <(v_i - <v_i>)^2>, "
        "T_R,i = (I_hat/2) <(Omega_i - <Omega_i>)^2>, I_hat = 2/5; z from the vibrating base\n"
     << "# scene: " << to_json(s).dump() << '\n';
   return o.str();
 }
 
-double safe(double v) { return std::isfinite(v) ? v : 0.0; }
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace
@@ -97,7 +62,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   p << meta << "# samples: " << st.samples << ", sampled_time: " << st.sampled_time << '\n'
     << "# columns: z [d] from the vibrating base (bin centre), count = particle-samples in the bin;\n"
     << "# *_err = standard error over the sampling blocks in which the bin is populated (blocks_populated; "
-       "empty where fewer than two)\n"
+       "empty where fewer than two); ratios empty where the denominator is 0\n"
     << "z,count,volume_fraction,T_x,T_y,T_z,T_Rx,T_Ry,T_Rz,T,T_R,T_x_over_T_Rx,T_y_over_T_Ry,T_z_over_T_Rz,T_over_T_R,"
        "mean_vx,mean_vy,mean_vz,mean_Omega_x,mean_Omega_y,mean_Omega_z,blocks_populated,volume_fraction_err,"
        "T_x_err,T_y_err,T_z_err,T_Rx_err,T_Ry_err,T_Rz_err\n";
@@ -105,7 +70,7 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   for (int k = 0; k < static_cast<int>(st.profile.size()); ++k)
     if (st.profile[k].count > 0) last = k;
   char line[1024];
-  for (int k = 0; k <= last; ++k) {
+  for (int k = 0; st.samples > 0 && k <= last; ++k) {
     const auto& r = st.profile[k];
     const double T = (r.T[0] + r.T[1] + r.T[2]) / 3.0, TR = (r.TR[0] + r.TR[1] + r.TR[2]) / 3.0;
     auto ratio = [](double a, double b) { return b > 0 ? a / b : std::nan(""); };
@@ -114,8 +79,18 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
                   r.z, r.count, r.volume_fraction, r.T[0], r.T[1], r.T[2], r.TR[0], r.TR[1], r.TR[2], T, TR,
                   ratio(r.T[0], r.TR[0]), ratio(r.T[1], r.TR[1]), ratio(r.T[2], r.TR[2]), ratio(T, TR), r.mean_v[0],
                   r.mean_v[1], r.mean_v[2], r.mean_omega[0], r.mean_omega[1], r.mean_omega[2]);
-    std::string row(line);
-    row.pop_back();  // the newline
+    std::string row;
+    {  // an undefined value (a ratio with T_R = 0) is an empty cell, never nan or inf
+      std::string cells(line);
+      cells.pop_back();  // the newline
+      std::size_t start = 0;
+      for (std::size_t comma = 0; comma != std::string::npos; start = comma + 1) {
+        comma = cells.find(',', start);
+        const std::string cell = cells.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (start) row += ',';
+        if (cell.find("nan") == std::string::npos && cell.find("inf") == std::string::npos) row += cell;
+      }
+    }
     const ProfileRow& e = st.profile_stderr[k];
     std::snprintf(line, sizeof line, ",%.0f", e.count);
     row += line;
@@ -160,17 +135,18 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   j["KE_R_stderr"] = num(st.KE_R_stderr);
   j["K_number_weighted"] = num(st.K_number_weighted);
   j["K_number_weighted_stderr"] = num(st.K_number_weighted_stderr);
-  j["bed_height"] = st.bed_height;
+  j["bed_height"] = num(st.bed_height);
   j["T_o_fit"] = num(st.T_o_fit);
   j["T_o_fit_stderr"] = num(st.T_o_fit_stderr);
-  j["T_o_fit_range"] = {st.fit_z_min, st.fit_z_max};
+  j["T_o_fit_counting_stderr"] = num(st.T_o_fit_counting_stderr);
+  j["T_o_fit_range"] = {num(st.fit_z_min), num(st.fit_z_max)};
   j["T_o_eq6"] = num(st.T_o_eq6);
   j["T_o_eq7"] = num(st.T_o_eq7);
   j["T_o_eq8"] = num(st.T_o_eq8);
   j["U0_sq_over_T_o_fit"] = num(st.T_o_fit > 0 ? u0 * u0 / st.T_o_fit : std::nan(""));
   j["Nd2_one_minus_en2"] = s.number_density * (1 - s.law.e_n * s.law.e_n);
   j["T_Ro_over_T_o"] = num(st.T_Ro_over_T_o);
-  j["median_pair_beta"] = median_beta;
+  j["median_pair_beta"] = num(median_beta);
   const char* names[4] = {"delta_E", "E_exch", "theta", "beta"};
   for (int q = 0; q < 4; ++q)
     for (int k = 0; k < 3; ++k) j[std::string(names[q]) + "_q" + std::to_string(k + 1)] = num(cs.q[q][k]);
@@ -208,7 +184,14 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
       "T_o_fit is dimensional (units g d) from ln(volume fraction) = c - g z/T_o over T_o_fit_range; "
       "T_o_eq6..8 are the paper's eqs. (6)-(8) with the median binary pair beta",
       "contact quartiles are over recorded binary pair contacts; energies in m U_0^2"};
-  (void)safe;
+  if (st.samples == 0)
+    j["notes"].push_back("no samples: the sampling stages are shorter than sample_interval (or none samples); "
+                         "every profile statistic is null");
+  if (!std::isfinite(median_beta))
+    j["notes"].push_back("no contacts: no binary pair contact was recorded (max_contact_records = " +
+                         std::to_string(s.max_contact_records) + "), so median_pair_beta, T_o_eq7 and T_o_eq8 are null");
+  if (!(s.base_velocity() > 0))
+    j["notes"].push_back("U_0 = 0 (still wall): velocities are in units of sqrt(g d) = 1 instead of U_0");
 
   // beta_table.csv: β of the impact solver whose collisions the engine's contacts reproduce
   // (Engine::map_integrator: velocity Verlet at the sampling stage's dt for the soft DEM, averaged
@@ -247,11 +230,11 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
     }
   }
 
-  // Write all under temporary names, then rename together.
-  write_file_atomic((fs::path(dir) / "beta_table.csv").string(), bt.str());
-  write_file_atomic((fs::path(dir) / "profiles.csv").string(), p.str());
-  write_file_atomic((fs::path(dir) / "contacts.csv").string(), contacts_text);
-  write_file_atomic((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
+  // Each file atomically; the directory as a whole is put in place by RunDirectory::finish.
+  write_file_atomic(fs::path(dir) / "beta_table.csv", bt.str());
+  write_file_atomic(fs::path(dir) / "profiles.csv", p.str());
+  write_file_atomic(fs::path(dir) / "contacts.csv", contacts_text);
+  write_file_atomic(fs::path(dir) / "summary.json", j.dump(2) + "\n");
 }
 
 bool write_plots(const std::string& dir) {
@@ -260,13 +243,70 @@ bool write_plots(const std::string& dir) {
 
 void write_checkpoint(const std::string& dir, const Bed& bed) {
   fs::create_directories(dir);
-  write_file_atomic((fs::path(dir) / "checkpoint.bin").string(), bed.serialize());
+  write_file_atomic(fs::path(dir) / "checkpoint.bin", bed.serialize());
+}
+
+RunDirectory::RunDirectory(const std::string& dir, bool same_run, bool force) : dir_(dir) {
+  const fs::path target(dir);
+  if (target.filename().empty() || target.filename() == "." || target.filename() == "..")
+    throw contact::ParameterError("--out", dir, "a directory name (not empty, '.' or '..', no trailing '/')");
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (!fs::is_directory(parent))
+    throw contact::ParameterError("--out", dir, "a path whose parent " + parent.string() + " is a writable directory");
+  if (fs::exists(fs::symlink_status(target)) && !fs::is_directory(target))
+    throw contact::ParameterError("--out", dir, "a directory (" + dir + " exists and is not a directory)");
+  fs::path lock_path = target;
+  lock_path += ".lock";
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw contact::ParameterError("--out", dir, "a path in a writable directory (" + parent.string() + " is not writable)");
+  if (!lock_.try_lock(lock_path))
+    throw contact::ParameterError("--out", dir,
+                                  "a directory no other run is writing (" + lock_path.string() + " is locked by a running stickslip bed)");
+  files::remove_stray_temporaries(target);
+  if (fs::exists(target) && !same_run && !force)
+    throw contact::ParameterError("--out", dir,
+                                  "a new directory: " + dir + " exists (another run's outputs); pass --force to replace it");
+  // The staging directory is created beside DIR: fail now, not after the run, if that cannot be done.
+  const fs::path probe = files::make_staging_directory(target);
+  fs::remove(probe, ec);
+}
+
+void RunDirectory::checkpoint(const Bed& bed) const {
+  const fs::path staged = files::make_staging_directory(dir_);
+  try {
+    write_checkpoint(staged.string(), bed);
+    files::commit_directory(staged, dir_);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staged, ec);
+    throw;
+  }
+}
+
+void RunDirectory::finish(const Bed& bed, const RunInfo& info, bool plots) const {
+  const fs::path staged = files::make_staging_directory(dir_);
+  try {
+    write_checkpoint(staged.string(), bed);
+    write_outputs(staged.string(), bed, info);
+    if (plots && !write_plots(staged.string())) {
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(staged))
+        if (e.path().extension() == ".png") fs::remove(e.path(), ec);
+    }
+    files::commit_directory(staged, dir_);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staged, ec);
+    throw;
+  }
 }
 
 Bed read_checkpoint(const std::string& dir) {
   const fs::path p = fs::path(dir) / "checkpoint.bin";
-  if (!fs::exists(p)) throw std::runtime_error("no checkpoint at " + p.string());
-  return Bed::deserialize(read_file(p.string()));
+  if (!fs::is_regular_file(p)) throw std::runtime_error("no checkpoint at " + p.string());
+  return Bed::deserialize(read_file(p));
 }
 
 }  // namespace stickslip::bulk

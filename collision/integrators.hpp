@@ -18,7 +18,16 @@ inline constexpr double kMaxReferenceSamples = 1e7;  // ≈ 1 s per impact
 // is ∝ tan γ of t_c wide); β is then reported as its closed-form limit γ → 0+.
 inline constexpr double kSmallestResolvedAngleDeg = 1e-7;
 
-// Smallest steps_per_tc for which velocity Verlet is stable on this contact (ω_max dt < 2).
+// Velocity Verlet with the damping force at the half-step velocity (the order of the bed and of
+// LAMMPS) on one mode x'' + γx' + ω²x = 0: u' = (1 − γdt)u − ω²dt x, x' = x + dt u' has
+// det = 1 − γdt and trace = 2 − γdt − ω²dt²; it is stable iff (ω dt)² + 2γ dt < 4, i.e.
+// ω dt < 2(√(1 + ζ²) − ζ) with ζ = γ/(2ω) (= 2 undamped). Returns that bound on ω dt.
+double verlet_max_stable_omega_dt(double damping_ratio);
+// Largest stable dt on a contact with coefficients c: the normal mode (ω_0 = √(k_n/m_eff), rate
+// γ_n) and, when μ > 0, the tangential one (mass m_eff Î/(1+Î): ω_t = ω_0 √(κ(1+Î)/Î), rate
+// γ_t (1+Î)/Î). One contact: a particle pressed by several at once has faster modes.
+double verlet_max_stable_dt(const contact::ContactCoefficients& c);
+// Smallest steps_per_tc for which velocity Verlet is stable on this contact (t_c / that dt).
 double verlet_min_steps_per_tc(const ImpactSetup& s);
 // Throws ParameterError (steps_per_tc) when settings ask velocity Verlet for an unstable step.
 void validate_verlet_stability(const ImpactSetup& s, const IntegratorSettings& settings);

@@ -1,0 +1,322 @@
+// `stickslip bed` as a user runs it: exit codes, messages and the files left behind.
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "bulk/bed.hpp"
+#include "bulk/output.hpp"
+#include "tests/bulk/bed_cli_runner.hpp"
+
+namespace stickslip::bulk {
+namespace {
+
+using bed_cli::fresh_test_dir;
+using bed_cli::listing;
+using bed_cli::Process;
+using bed_cli::run_stickslip;
+namespace fs = std::filesystem;
+
+const std::string kScene = std::string(STICKSLIP_SOURCE_DIR) + "/tests/bulk/small_scene.json";
+const std::set<std::string> kFinished = {"beta_table.csv", "checkpoint.bin", "contacts.csv", "profiles.csv",
+                                         "summary.json"};
+
+std::set<std::string> files_in(const fs::path& dir) {
+  std::set<std::string> s;
+  for (const auto& n : listing(dir))
+    if (n.size() < 4 || n.substr(n.size() - 4) != ".png") s.insert(n);
+  return s;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// The scene and seed a run directory's checkpoint and summary were made from.
+std::string checkpoint_scene(const fs::path& dir) { return to_json(read_checkpoint(dir.string()).scene()).dump(); }
+std::string summary_scene(const fs::path& dir) {
+  return nlohmann::json::parse(bed_cli::slurp(dir / "summary.json")).at("scene").dump();
+}
+
+TEST(BedCliOutputs, AnExistingDirectoryOfAnotherRunIsRefusedUnlessForced) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
+  const std::string first = bed_cli::slurp(w / "run" / "checkpoint.bin");
+  const auto refused = run_stickslip(
+      {"bed", "--scene", kScene, "--set", "seed=7", "--out", "run", "--quiet", "--no-plots"}, w);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_TRUE(contains(refused.err, "run")) << refused.err;
+  EXPECT_TRUE(contains(refused.err, "--force")) << refused.err;
+  EXPECT_EQ(bed_cli::slurp(w / "run" / "checkpoint.bin"), first);  // untouched
+  // --force replaces the directory whole: a file of the old run does not survive.
+  std::ofstream(w / "run" / "stale.png") << "old plot";
+  const auto forced = run_stickslip(
+      {"bed", "--scene", kScene, "--set", "seed=7", "--out", "run", "--quiet", "--no-plots", "--force"}, w);
+  ASSERT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_EQ(files_in(w / "run"), kFinished);
+  EXPECT_FALSE(fs::exists(w / "run" / "stale.png"));
+  EXPECT_EQ(read_checkpoint((w / "run").string()).scene().seed, 7u);
+  EXPECT_EQ(checkpoint_scene(w / "run"), summary_scene(w / "run"));
+}
+
+TEST(BedCliOutputs, AnExistingFileAsOutIsRefusedBeforeTheRun) {
+  const fs::path w = fresh_test_dir();
+  std::ofstream(w / "afile") << "x";
+  const auto r = run_stickslip({"bed", "--scene", kScene, "--out", "afile", "--quiet", "--no-plots"}, w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "afile")) << r.err;
+  EXPECT_EQ(bed_cli::slurp(w / "afile"), "x");
+}
+
+// A second run into a directory another run is writing is refused (exit 2, "locked"); the first
+// finishes with its own files only.
+TEST(BedCliOutputs, ASecondConcurrentRunIntoTheSameDirectoryIsRefused) {
+  const fs::path w = fresh_test_dir();
+  Process first({"bed", "--scene", kScene, "--set", "stages.1.duration=6", "--out", "run", "--quiet", "--no-plots"},
+                w, "first");
+  // Wait until the first holds the lock.
+  bool locked = false;
+  for (int i = 0; i < 400 && !locked; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const int fd = ::open((w / "run.lock").c_str(), O_RDWR);
+    if (fd < 0) continue;
+    locked = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+    ::close(fd);
+  }
+  ASSERT_TRUE(locked);
+  const auto second = run_stickslip(
+      {"bed", "--scene", kScene, "--set", "seed=22", "--out", "run", "--quiet", "--no-plots", "--force"}, w);
+  EXPECT_EQ(second.exit_code, 2) << second.err;
+  EXPECT_TRUE(contains(second.err, "lock")) << second.err;
+  const auto r = first.wait();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(files_in(w / "run"), kFinished);
+  EXPECT_EQ(read_checkpoint((w / "run").string()).scene().seed, 1u);
+  EXPECT_EQ(checkpoint_scene(w / "run"), summary_scene(w / "run"));
+  // The lock is released at exit: a new forced run may use the directory.
+  EXPECT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots", "--force"}, w).exit_code,
+            0);
+}
+
+// SIGKILL at many moments of a run that checkpoints every 0.02 time units: DIR is at every moment
+// absent or complete (only checkpoint.bin, valid; or the finished set), plus at most one temporary
+// sibling; a restart removes the temporaries and finishes bitwise as the uninterrupted run.
+TEST(BedCliOutputs, AKillAtAnyMomentLeavesACompleteDirectory) {
+  const fs::path w = fresh_test_dir();
+  const std::vector<std::string> run_args{"bed",    "--scene", kScene,    "--set",   "checkpoint_interval=0.02",
+                                          "--quiet", "--no-plots"};
+  auto args_out = [&](const std::string& out) {
+    auto a = run_args;
+    a.insert(a.end(), {"--out", out});
+    return a;
+  };
+  ASSERT_EQ(run_stickslip(args_out("full"), w).exit_code, 0);
+  const std::string full = bed_cli::slurp(w / "full" / "checkpoint.bin");
+  int killed_with_checkpoint = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const std::string name = "k" + std::to_string(trial);
+    {
+      Process p(args_out(name), w, name);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20 + 40 * trial));
+      p.kill();
+      p.wait();
+    }
+    int temporaries = 0;
+    for (const auto& n : listing(w)) {
+      if (n.rfind(name + ".tmp-", 0) == 0) ++temporaries;
+      EXPECT_NE(n.rfind(name + ".old-", 0), 0u) << n;
+    }
+    EXPECT_LE(temporaries, 1);
+    if (!fs::exists(w / name)) continue;
+    const auto present = files_in(w / name);
+    EXPECT_TRUE(present == std::set<std::string>{"checkpoint.bin"} || present == kFinished) << name;
+    EXPECT_NO_THROW(read_checkpoint((w / name).string())) << name;
+    if (present == kFinished) continue;
+    ++killed_with_checkpoint;
+    const auto r = run_stickslip({"bed", "--restart", name, "--quiet", "--no-plots"}, w);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(bed_cli::slurp(w / name / "checkpoint.bin"), full) << name;
+    for (const auto& n : listing(w)) EXPECT_NE(n.rfind(name + ".tmp-", 0), 0u) << n;
+  }
+  EXPECT_GT(killed_with_checkpoint, 0);
+}
+
+// k_n = 100 with checkpoints every 0.02: spheres falling from the lattice overlap by more than
+// d/2 after a few checkpoints. Exit 1 with the time, the particle and the cause; DIR keeps the
+// last good checkpoint, no summary.
+TEST(BedCliBlowUp, ABlowUpStopsWithAMessageAndKeepsTheLastGoodCheckpoint) {
+  const fs::path w = fresh_test_dir();
+  const auto r = run_stickslip({"bed", "--set", "law.k_n=100", "--set", "number_density=1", "--set",
+                                "checkpoint_interval=0.02", "--time", "2", "--out", "run", "--quiet", "--no-plots"},
+                               w);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "blew up at t = ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "particle")) << r.err;
+  EXPECT_TRUE(contains(r.err, "k_n")) << r.err;
+  EXPECT_TRUE(contains(r.err, "last good checkpoint")) << r.err;
+  ASSERT_EQ(files_in(w / "run"), std::set<std::string>{"checkpoint.bin"});
+  const Bed kept = read_checkpoint((w / "run").string());
+  EXPECT_GT(kept.clock().time, 0.0);
+  EXPECT_NO_THROW(check_blow_up(kept.scene(), Particles{kept.position(), kept.velocity(), kept.omega()}, kept.clock()));
+}
+
+nlohmann::json summary_of(const fs::path& dir) { return nlohmann::json::parse(bed_cli::slurp(dir / "summary.json")); }
+
+bool has_note(const nlohmann::json& summary, const std::string& part) {
+  for (const auto& n : summary.at("notes"))
+    if (contains(n.get<std::string>(), part)) return true;
+  return false;
+}
+
+// A bad --set value or an unknown key: refused by name, exit 2, no output directory.
+TEST(BedCli, BadSettingsAreRefusedByNameWithNothingWritten) {
+  const fs::path w = fresh_test_dir();
+  for (const auto& [setting, name] : std::vector<std::pair<std::string, std::string>>{{"law.mu=-1", "law.mu"},
+                                                                                     {"law.muu=1", "law.muu"}}) {
+    const auto r = run_stickslip({"bed", "--set", setting, "--out", "run", "--quiet", "--no-plots"}, w);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "parameter " + name)) << r.err;
+    EXPECT_FALSE(fs::exists(w / "run"));
+    EXPECT_FALSE(fs::exists(w / "run.lock"));
+  }
+}
+
+// Run to the end vs stopped at 1.3 (as if killed after a checkpoint) and continued with
+// --restart: byte-identical checkpoints (the whole state) and contact records; a truncated
+// checkpoint is refused with nothing written.
+TEST(BedCli, ARestartIsBitwiseIdenticalAndATruncatedCheckpointIsRefused) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "full", "--quiet", "--no-plots"}, w).exit_code, 0);
+  ASSERT_EQ(
+      run_stickslip({"bed", "--scene", kScene, "--out", "split", "--quiet", "--no-plots", "--stop-at", "1.3"}, w).exit_code,
+      0);
+  EXPECT_EQ(files_in(w / "split"), std::set<std::string>{"checkpoint.bin"});
+  ASSERT_EQ(run_stickslip({"bed", "--restart", "split", "--quiet", "--no-plots"}, w).exit_code, 0);
+  EXPECT_EQ(bed_cli::slurp(w / "full" / "checkpoint.bin"), bed_cli::slurp(w / "split" / "checkpoint.bin"));
+  auto records = [](const fs::path& csv) {
+    std::string out;
+    std::istringstream lines(bed_cli::slurp(csv));
+    long n = 0;
+    for (std::string line; std::getline(lines, line);)
+      if (!line.empty() && line[0] != '#') out += line + "\n", ++n;
+    return std::make_pair(out, n);
+  };
+  const auto full = records(w / "full" / "contacts.csv"), split = records(w / "split" / "contacts.csv");
+  EXPECT_EQ(full.first, split.first);
+  EXPECT_GT(full.second, 10);
+  ASSERT_EQ(
+      run_stickslip({"bed", "--scene", kScene, "--out", "bad", "--quiet", "--no-plots", "--stop-at", "0.5"}, w).exit_code,
+      0);
+  const std::string bytes = bed_cli::slurp(w / "bad" / "checkpoint.bin");
+  std::ofstream(w / "bad" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes.substr(0, 1000);
+  const auto r = run_stickslip({"bed", "--restart", "bad", "--quiet", "--no-plots"}, w);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.err, "checkpoint")) << r.err;
+  EXPECT_EQ(files_in(w / "bad"), std::set<std::string>{"checkpoint.bin"});
+}
+
+// Defect 1: a plan whose sampling stages take no sample crashed in write_outputs (exit 139).
+TEST(BedCliDefects, ARunWithoutSamplesWritesNullStatisticsNotACrash) {
+  const fs::path w = fresh_test_dir();
+  for (const auto& extra : std::vector<std::vector<std::string>>{{"--time", "0.04"},
+                                                                 {"--time", "0.1", "--set", "sample_interval=100"}}) {
+    fs::remove_all(w / "run");
+    std::vector<std::string> args{"bed", "--out", "run", "--quiet", "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_stickslip(args, w);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = summary_of(w / "run");
+    EXPECT_EQ(j.at("samples"), 0);
+    EXPECT_TRUE(j.at("K").is_null());
+    EXPECT_TRUE(j.at("T_o_fit").is_null());
+    EXPECT_TRUE(has_note(j, "no samples"));
+  }
+}
+
+// Defect 9: values that were silently ignored are refused by name (exit 2), nothing written.
+TEST(BedCliDefects, BadOptionValuesAreRefusedByName) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "stopped", "--stop-at", "0.3", "--quiet", "--no-plots"}, w)
+                .exit_code,
+            0);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--time", "0"}, "--time"},          {{"--time", "-1"}, "--time"},
+      {{"--time", "nan"}, "--time"},        {{"--stop-at", "-1"}, "--stop-at"},
+      {{"--stop-at", "nan"}, "--stop-at"},  {{"--restart", ""}, "--restart"},
+      {{"--scene", ""}, "--scene"},         {{"--export-lammps", ""}, "--export-lammps"},
+      {{"--restart", "stopped", "--time", "-1"}, "--time"},
+  };
+  for (const auto& [extra, name] : cases) {
+    std::vector<std::string> args{"bed", "--out", "out", "--quiet", "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_stickslip(args, w);
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, name)) << r.err;
+    EXPECT_FALSE(fs::exists(w / "out")) << name;
+  }
+}
+
+// Defect 10: U_0 = 0 gave K = null and -nan/-inf cells; no contact records gave the −1 sentinel
+// as median β and eq. (7)/(8) computed from it.
+TEST(BedCliDefects, AStillWallAndNoContactRecordsGiveNoNaN) {
+  const fs::path w = fresh_test_dir();
+  for (const std::string still : {"frequency=0", "amplitude=0"}) {
+    fs::remove_all(w / "run");
+    const auto r = run_stickslip({"bed", "--scene", kScene, "--set", still, "--set", "max_contact_records=0", "--out",
+                                  "run", "--quiet", "--no-plots"},
+                                 w);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string profiles = bed_cli::slurp(w / "run" / "profiles.csv");
+    std::string data;
+    std::istringstream lines(profiles);
+    for (std::string line; std::getline(lines, line);)
+      if (!line.empty() && line[0] != '#') data += line + "\n";
+    EXPECT_FALSE(contains(data, "nan")) << still;
+    EXPECT_FALSE(contains(data, "inf")) << still;
+    const auto j = summary_of(w / "run");
+    EXPECT_TRUE(j.at("K").is_number()) << still;
+    EXPECT_TRUE(j.at("median_pair_beta").is_null()) << still;
+    EXPECT_TRUE(j.at("T_o_eq7").is_null());
+    EXPECT_TRUE(j.at("T_o_eq8").is_null());
+    EXPECT_TRUE(has_note(j, "no contacts"));
+  }
+}
+
+// Defect 12: restarting a finished run overwrote wall_seconds, the rate and the command.
+TEST(BedCliDefects, RestartingAFinishedRunIsRefusedAndLeavesItsSummary) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
+  const std::string before = bed_cli::slurp(w / "run" / "summary.json");
+  const auto r = run_stickslip({"bed", "--restart", "run", "--quiet", "--no-plots"}, w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "finished")) << r.err;
+  EXPECT_EQ(bed_cli::slurp(w / "run" / "summary.json"), before);
+}
+
+// Defect 12: outputs record paths inside the repository relative to it, not the machine's.
+TEST(BedCliDefects, TheRecordedCommandHasNoAbsoluteRepositoryPath) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
+  const std::string command = summary_of(w / "run").at("command");
+  EXPECT_FALSE(contains(command, STICKSLIP_SOURCE_DIR)) << command;
+  EXPECT_TRUE(contains(command, " tests/bulk/small_scene.json")) << command;
+  EXPECT_FALSE(contains(bed_cli::slurp(w / "run" / "profiles.csv"), STICKSLIP_SOURCE_DIR));
+}
+
+// Defect 7 (bed part): --export-lammps of a directory left d.data and .d.tmp behind.
+TEST(BedCliDefects, ExportLammpsToADirectoryIsRefusedAndWritesNothing) {
+  const fs::path w = fresh_test_dir();
+  fs::create_directory(w / "d");
+  const auto r = run_stickslip({"bed", "--scene", kScene, "--export-lammps", "d"}, w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "d is a directory")) << r.err;
+  EXPECT_EQ(listing(w), std::vector<std::string>{"d"});
+  EXPECT_TRUE(listing(w / "d").empty());
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
