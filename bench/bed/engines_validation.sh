@@ -6,6 +6,8 @@
 # E time units to equilibrate, then S sampled.
 #
 #   bench/bed/engines_validation.sh [BUILD_DIR] [WORK_DIR] [E] [S] [JOBS]   (default E = S = 20, JOBS = 2)
+#   SEEDS="1 2 3" CASES="k0.75_mu0.5 k0.28_mu0.5" bench/bed/engines_validation.sh ...   (other seeds,
+#   a subset of the cases; a seed other than 1 adds _s<seed> to the case name)
 #
 # Cost on one core here: ~170 s per soft run at E = S = 20, ~1 s per event run.
 # Writes WORK_DIR/<case>/<engine>/ (the bed outputs) and prints the comparison table
@@ -20,14 +22,18 @@ jobs=${5:-2}
 mkdir -p "$work"
 stages="[{\"name\":\"equilibrate\",\"duration\":$equilibrate,\"steps_per_tc\":100,\"sample\":false},{\"name\":\"sample\",\"duration\":$sample,\"steps_per_tc\":100,\"sample\":true}]"
 runs=()
+for seed in ${SEEDS:-1}; do
 for kappa in 0.2857142857142857 0.75; do
   for mu in 0.01 0.5 10; do
     case=k${kappa:0:4}_mu$mu
-    common=(--quiet --no-plots --set "law.kappa=$kappa" --set "law.mu=$mu" --set "stages=$stages" --set checkpoint_interval=10)
+    [[ -z ${CASES:-} || " $CASES " == *" $case "* ]] || continue
+    [[ $seed == 1 ]] || case=${case}_s$seed
+    common=(--quiet --no-plots --set "law.kappa=$kappa" --set "law.mu=$mu" --set "stages=$stages" --set checkpoint_interval=10 --set "seed=$seed")
     runs+=("$work/$case/soft|${common[*]}")
     runs+=("$work/$case/event_verlet|${common[*]} --set engine=event --set event_map=verlet --set event_map_steps_per_tc=100")
     runs+=("$work/$case/event_reference|${common[*]} --set engine=event --set event_map=reference")
   done
+done
 done
 run_one() {
   local out=${1%%|*} args=${1#*|}
