@@ -74,7 +74,7 @@ void require_path(const char* option, const std::optional<std::string>& value) {
 
 }  // namespace
 
-int run_bed(const Invocation& inv, const BedOptions& o) {
+int run_bed(const Provenance& inv, const BedOptions& o) {
   using namespace bulk;
   namespace fs = std::filesystem;
   require_path("--scene", o.scene_file);
@@ -116,7 +116,7 @@ int run_bed(const Invocation& inv, const BedOptions& o) {
     bed = Bed(scene);
   }
   const std::string out = o.out_dir ? *o.out_dir : (o.restart_dir ? *o.restart_dir : "bed_out");
-  RunInfo info{relative_to_repository(inv.command_line), kVersion, 0.0, restarted};
+  RunInfo info{{relative_to_repository(inv.command_line), inv.version}, 0.0, restarted};
   if (o.export_lammps) {
     export_lammps(*o.export_lammps, bed, info);
     std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps->c_str(), o.export_lammps->c_str());

@@ -16,10 +16,6 @@ class App;
 
 namespace stickslip::app {
 
-// The command line and code version recorded in every output (common/provenance.hpp).
-// Transitional name still used by bed_command.cpp.
-using Invocation = Provenance;
-
 // A registered subcommand: its node of the command line and what to run once it was parsed.
 struct Subcommand {
   CLI::App* cli = nullptr;
@@ -58,6 +54,6 @@ struct BedOptions {
   bool force = false;                        // --force: replace an existing --out directory of another run
 };
 Subcommand add_bed(CLI::App& app);
-int run_bed(const Invocation& inv, const BedOptions& options);
+int run_bed(const Provenance& inv, const BedOptions& options);
 
 }  // namespace stickslip::app

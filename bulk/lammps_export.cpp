@@ -35,7 +35,7 @@ void export_lammps(const std::string& path, const Bed& bed, const RunInfo& info)
   {
     std::ostringstream d;
     d.precision(17);
-    d << "LAMMPS data file written by stickslip " << info.version << " (stickslip bed --export-lammps)\n\n"
+    d << "LAMMPS data file written by stickslip " << info.provenance.version << " (stickslip bed --export-lammps)\n\n"
       << bed.position().size() << " atoms\n1 atom types\n\n"
       << "0 " << L << " xlo xhi\n0 " << L << " ylo yhi\n" << zlo << ' ' << zhi << " zlo zhi\n\n"
       << "Atoms # sphere\n\n";
@@ -55,8 +55,8 @@ void export_lammps(const std::string& path, const Bed& bed, const RunInfo& info)
 
   std::ostringstream o;
   o.precision(17);
-  o << "# LAMMPS input deck written by stickslip " << info.version << "\n"
-    << "# command: " << info.command_line << "\n"
+  o << "# LAMMPS input deck written by stickslip " << info.provenance.version << "\n"
+    << "# command: " << info.provenance.command_line << "\n"
     << "# scene: " << to_json(s).dump() << "\n"
     << "# pair:  k_n = " << pc.k_n << ", k_t = " << pc.k_t << ", gamma_n = " << pc.gamma_n
     << " (per unit m_eff = m/2; e_n = " << contact::timescales(s.law, contact::ContactKind::pair).restitution_overlap

@@ -30,8 +30,8 @@ std::string metadata(const Bed& bed, const RunInfo& info) {
   const Scene& s = bed.scene();
   std::ostringstream o;
   o.precision(10);
-  o << "# code_version: " << info.version << '\n'
-    << "# command: " << info.command_line << '\n'
+  o << "# code_version: " << info.provenance.version << '\n'
+    << "# command: " << info.provenance.command_line << '\n'
     << "# engine: " << bed.engine().name() << ", integrator: " << bed.engine().integrator() << '\n'
     << "# t_c: " << s.contact_time() << " (" << contact::to_string(s.tc_contact) << " contact, "
     << contact::to_string(s.law.end_rule) << " end rule)\n"
@@ -176,8 +176,8 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
                    {"sample", stg.sample}});
   j["dt"] = dts;
   j["scene"] = to_json(s);
-  j["code_version"] = info.version;
-  j["command"] = info.command_line;
+  j["code_version"] = info.provenance.version;
+  j["command"] = info.provenance.command_line;
   j["notes"] = {
       "K = KE_T/KE_R, height averages (1/h) int_0^h over bins with particles, h = bed_height; errors are "
       "standard errors over `blocks` equal blocks of the sampled time",

@@ -8,12 +8,12 @@
 #include "common/atomic_file.hpp"
 
 #include "bulk/bed.hpp"
+#include "common/provenance.hpp"
 
 namespace stickslip::bulk {
 
 struct RunInfo {
-  std::string command_line;
-  std::string version;
+  Provenance provenance;  // the command (paths relative to the repository) and the code version
   double wall_seconds = 0.0;
   bool restarted = false;
 };
