@@ -93,12 +93,15 @@ struct HeightAverage {
 };
 
 // (1/h)∫_0^h: the mean over the bins below h that hold particles (uniform weight = dz/h).
-HeightAverage height_average(const std::vector<ProfileRow>& rows, double h) {
+// (1/h)∫ over the populated bins with centre heights z ≥ R above the base: a bin entirely below R
+// holds only centres that overlap the base (a soft wall contact in progress: ~1e-5 of the samples of
+// the default bed), which as a bin of full weight raised K by up to 8% against hard spheres.
+HeightAverage height_average(const std::vector<ProfileRow>& rows, double h, double radius, double bin_width) {
   HeightAverage out;
   int n = 0;
   for (const auto& r : rows) {
     if (r.z >= h) break;
-    if (r.count <= 1) continue;
+    if (r.count <= 1 || r.z + 0.5 * bin_width <= radius) continue;
     out.ke_t += r.T[0] + r.T[1] + r.T[2];
     out.ke_r += r.TR[0] + r.TR[1] + r.TR[2];
     ++n;
@@ -215,7 +218,7 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
       }
     }
   }
-  const auto all = height_average(st.profile, st.bed_height);
+  const auto all = height_average(st.profile, st.bed_height, 0.5 * scene.law.diameter, s.bin_width);
   st.KE_T = all.ke_t;
   st.KE_R = all.ke_r;
   st.K = all.ke_r > 0 ? all.ke_t / all.ke_r : std::nan("");
@@ -262,7 +265,7 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
     if (s.block_samples[b] == 0) continue;
     const auto rows = profile_of(s, scene, b);
     block_rows.push_back(rows);
-    const auto h = height_average(rows, st.bed_height);
+    const auto h = height_average(rows, st.bed_height, 0.5 * scene.law.diameter, s.bin_width);
     ket.push_back(h.ke_t);
     ker.push_back(h.ke_r);
     if (h.ke_r > 0) k.push_back(h.ke_t / h.ke_r);

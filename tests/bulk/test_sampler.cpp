@@ -75,3 +75,44 @@ TEST(Sampler, QuantilesInterpolateBetweenOrderStatistics) {
 
 }  // namespace
 }  // namespace stickslip::bulk
+
+namespace stickslip::bulk {
+namespace {
+
+// The height averages KE_T, KE_R run over centre heights z ≥ R above the base: a sphere centre
+// below R overlaps the base, which only a soft contact in progress does. Such samples (1e-5 of them
+// in the default soft bed) must not enter K as a bin of full weight: here a bed of uniform
+// T/T_R = 1 plus a handful of overlapping samples with T/T_R = 100 keeps K = 1.
+TEST(Sampler, HeightAverageIgnoresCentresOverlappingTheBase) {
+  Scene s = default_scene();
+  s.top_wall_height = 200.0;
+  s.bin_width = 0.5;
+  s.bed_height = 10.0;
+  s.blocks = 2;
+  const int samples = 200, n = 400;
+  Sampler sampler;
+  sampler.init(s, samples);
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), 7);
+  // Equal T and T_R in the paper's units: ½⟨v_i²⟩ = (Î/2)⟨Ω_i²⟩ with Ω = dω/(2U_0).
+  const double u0 = s.velocity_unit(), sigma_v = 0.1 * u0, sigma_w = sigma_v * 2.0 / std::sqrt(contact::kInertiaFactor);
+  std::vector<Vec3> x(n), v(n), w(n);
+  for (int k = 0; k < samples; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const bool overlapping = i == 0 && k % 20 == 0;  // 10 samples with centres below R
+      x[i] = {0.0, 0.0, overlapping ? 0.4999 : 0.5 + 9.4 * gsl_rng_uniform(rng.get())};
+      const double hot = overlapping ? 10.0 : 1.0, cold = overlapping ? 0.1 : 1.0;
+      v[i] = {hot * gsl_ran_gaussian(rng.get(), sigma_v), hot * gsl_ran_gaussian(rng.get(), sigma_v),
+              hot * gsl_ran_gaussian(rng.get(), sigma_v)};
+      w[i] = {cold * gsl_ran_gaussian(rng.get(), sigma_w), cold * gsl_ran_gaussian(rng.get(), sigma_w),
+              cold * gsl_ran_gaussian(rng.get(), sigma_w)};
+    }
+    sampler.add(x, v, w, 0.0, u0, 1.0);
+  }
+  const BedStatistics st = analyse(sampler, s, s.sample_interval, 0.5);
+  ASSERT_GT(st.profile[0].count, 0.0);  // the overlapping samples are in the profile ...
+  EXPECT_NEAR(st.K, 1.0, 0.05);          // ... but not in the height average
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
