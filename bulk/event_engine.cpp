@@ -128,6 +128,11 @@ void EventEngine::predict_pair_with(int i, int column, double shift_x, double sh
   const Vec3 ri = event::position_at(x_[i], v_[i], t_[i], now, g), vi = event::velocity_at(v_[i], t_[i], now, g);
   for (const int j : members_[column]) {
     if (j == i) continue;
+    // Vertical separation first: relative motion is a straight line, so a pair more than d apart
+    // in z and not approaching in z never touches (most of a tall column's members).
+    const double tau = now - t_[j];
+    const double dz = ri.z - (x_[j].z + tau * (v_[j].z - 0.5 * g * tau)), dvz = vi.z - (v_[j].z - g * tau);
+    if (std::abs(dz) > d && dz * dvz >= 0.0) continue;
     Vec3 rj = event::position_at(x_[j], v_[j], t_[j], now, g);
     rj.x += shift_x;
     rj.y += shift_y;
