@@ -113,6 +113,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
     Scene scene = scene_from_json(j);
     if (o.time) set_total_time(scene, *o.time);
     validate(scene);
+    require_memory(scene, available_memory_bytes());  // before the state is allocated
     bed = Bed(scene);
   }
   const std::string out = o.out_dir ? *o.out_dir : (o.restart_dir ? *o.restart_dir : "bed_out");

@@ -4,6 +4,7 @@
 // particles from one instant of the plan to the next. Two engines: the soft-sphere DEM
 // (soft_engine.hpp) and the event-driven hard-sphere engine fed by the collision map
 // (event_engine.hpp).
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -81,6 +82,17 @@ class Engine {
 // The engine the scene names (scene.engine), starting from `initial`; with `initial` == nullptr
 // an empty engine to be filled by read_state.
 std::unique_ptr<Engine> make_engine(const Scene& scene, const Particles* initial);
+
+// Memory a run of the scene needs, estimated from the engine's per-particle state (soft: the state,
+// forces, histories and ~8 Verlet-list entries per particle; event: the state and ~8 scheduled
+// events per particle) and the stored contact records, with a margin of 2.
+std::uint64_t estimated_memory_bytes(const Scene& scene);
+// The memory this process may use: the smaller of its address-space limit (RLIMIT_AS) and the
+// machine's physical memory.
+std::uint64_t available_memory_bytes();
+// Throws ParameterError naming number_density (N) when the estimate exceeds `available`, before
+// anything is allocated or written.
+void require_memory(const Scene& scene, std::uint64_t available);
 
 // Velocity Verlet at dt = t_c/steps_per_tc with t_c of the scene's tc_contact, as the impact
 // solver takes it for a contact of `kind`: steps per that contact's own t_c.

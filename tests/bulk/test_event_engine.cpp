@@ -198,3 +198,30 @@ TEST(EventEngineValidation, ShortRunAgreesWithTheSoftDemOnASmallScene) {
 
 }  // namespace
 }  // namespace stickslip::bulk
+
+namespace stickslip::bulk {
+namespace {
+
+// Defect: a scene of ~1e7 spheres under a 4 GB limit ran 19 s, then died of std::bad_alloc. The
+// estimate refuses it by name before anything is allocated; the default scene passes.
+TEST(BedMemory, SceneTooLargeForTheMemoryIsRefusedBeforeAllocating) {
+  Scene big = default_scene();
+  big.number_density = 24.0;
+  big.base_length = 632.0;  // N = 9.6e6, within validate's 1e7
+  for (EngineKind e : {EngineKind::soft, EngineKind::event}) {
+    big.engine = e;
+    try {
+      require_memory(big, 4000000000ULL);
+      FAIL() << "1e7 spheres accepted in 4 GB";
+    } catch (const contact::ParameterError& err) {
+      EXPECT_EQ(err.name(), "number_density");
+    }
+  }
+  Scene def = default_scene();
+  EXPECT_NO_THROW(require_memory(def, 4000000000ULL));
+  EXPECT_LT(estimated_memory_bytes(def), 100000000ULL);
+  EXPECT_GT(available_memory_bytes(), 0ULL);
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
