@@ -23,6 +23,7 @@ target_compile_definitions(test_bulk PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOU
 # `stickslip bed` run through posix_spawn: exit codes, messages, files left behind.
 stickslip_test(test_bulk_cli bulk/test_bed_cli.cpp)
 target_link_libraries(test_bulk_cli PRIVATE stickslip_bulk)
+target_include_directories(test_bulk_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 add_dependencies(test_bulk_cli stickslip)
 target_compile_definitions(test_bulk_cli PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"

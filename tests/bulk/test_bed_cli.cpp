@@ -12,15 +12,15 @@
 
 #include "bulk/bed.hpp"
 #include "bulk/output.hpp"
-#include "tests/bulk/bed_cli_runner.hpp"
+#include "cli_runner.hpp"
 
 namespace stickslip::bulk {
 namespace {
 
-using bed_cli::fresh_test_dir;
-using bed_cli::listing;
-using bed_cli::Process;
-using bed_cli::run_stickslip;
+using stickslip::testing::fresh_test_dir;
+using stickslip::testing::listing;
+using stickslip::testing::Process;
+using stickslip::testing::run_stickslip;
 namespace fs = std::filesystem;
 
 const std::string kScene = std::string(STICKSLIP_SOURCE_DIR) + "/tests/bulk/small_scene.json";
@@ -39,19 +39,19 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 // The scene and seed a run directory's checkpoint and summary were made from.
 std::string checkpoint_scene(const fs::path& dir) { return to_json(read_checkpoint(dir.string()).scene()).dump(); }
 std::string summary_scene(const fs::path& dir) {
-  return nlohmann::json::parse(bed_cli::slurp(dir / "summary.json")).at("scene").dump();
+  return nlohmann::json::parse(stickslip::testing::slurp(dir / "summary.json")).at("scene").dump();
 }
 
 TEST(BedCliOutputs, AnExistingDirectoryOfAnotherRunIsRefusedUnlessForced) {
   const fs::path w = fresh_test_dir();
   ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
-  const std::string first = bed_cli::slurp(w / "run" / "checkpoint.bin");
+  const std::string first = stickslip::testing::slurp(w / "run" / "checkpoint.bin");
   const auto refused = run_stickslip(
       {"bed", "--scene", kScene, "--set", "seed=7", "--out", "run", "--quiet", "--no-plots"}, w);
   EXPECT_EQ(refused.exit_code, 2) << refused.err;
   EXPECT_TRUE(contains(refused.err, "run")) << refused.err;
   EXPECT_TRUE(contains(refused.err, "--force")) << refused.err;
-  EXPECT_EQ(bed_cli::slurp(w / "run" / "checkpoint.bin"), first);  // untouched
+  EXPECT_EQ(stickslip::testing::slurp(w / "run" / "checkpoint.bin"), first);  // untouched
   // --force replaces the directory whole: a file of the old run does not survive.
   std::ofstream(w / "run" / "stale.png") << "old plot";
   const auto forced = run_stickslip(
@@ -69,7 +69,7 @@ TEST(BedCliOutputs, AnExistingFileAsOutIsRefusedBeforeTheRun) {
   const auto r = run_stickslip({"bed", "--scene", kScene, "--out", "afile", "--quiet", "--no-plots"}, w);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "afile")) << r.err;
-  EXPECT_EQ(bed_cli::slurp(w / "afile"), "x");
+  EXPECT_EQ(stickslip::testing::slurp(w / "afile"), "x");
 }
 
 // A second run into a directory another run is writing is refused (exit 2, "locked"); the first
@@ -115,7 +115,7 @@ TEST(BedCliOutputs, AKillAtAnyMomentLeavesACompleteDirectory) {
     return a;
   };
   ASSERT_EQ(run_stickslip(args_out("full"), w).exit_code, 0);
-  const std::string full = bed_cli::slurp(w / "full" / "checkpoint.bin");
+  const std::string full = stickslip::testing::slurp(w / "full" / "checkpoint.bin");
   int killed_with_checkpoint = 0;
   for (int trial = 0; trial < 8; ++trial) {
     const std::string name = "k" + std::to_string(trial);
@@ -139,7 +139,7 @@ TEST(BedCliOutputs, AKillAtAnyMomentLeavesACompleteDirectory) {
     ++killed_with_checkpoint;
     const auto r = run_stickslip({"bed", "--restart", name, "--quiet", "--no-plots"}, w);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(bed_cli::slurp(w / name / "checkpoint.bin"), full) << name;
+    EXPECT_EQ(stickslip::testing::slurp(w / name / "checkpoint.bin"), full) << name;
     for (const auto& n : listing(w)) EXPECT_NE(n.rfind(name + ".tmp-", 0), 0u) << n;
   }
   EXPECT_GT(killed_with_checkpoint, 0);
@@ -164,7 +164,7 @@ TEST(BedCliBlowUp, ABlowUpStopsWithAMessageAndKeepsTheLastGoodCheckpoint) {
   EXPECT_NO_THROW(check_blow_up(kept.scene(), Particles{kept.position(), kept.velocity(), kept.omega()}, kept.clock()));
 }
 
-nlohmann::json summary_of(const fs::path& dir) { return nlohmann::json::parse(bed_cli::slurp(dir / "summary.json")); }
+nlohmann::json summary_of(const fs::path& dir) { return nlohmann::json::parse(stickslip::testing::slurp(dir / "summary.json")); }
 
 bool has_note(const nlohmann::json& summary, const std::string& part) {
   for (const auto& n : summary.at("notes"))
@@ -196,10 +196,10 @@ TEST(BedCli, ARestartIsBitwiseIdenticalAndATruncatedCheckpointIsRefused) {
       0);
   EXPECT_EQ(files_in(w / "split"), std::set<std::string>{"checkpoint.bin"});
   ASSERT_EQ(run_stickslip({"bed", "--restart", "split", "--quiet", "--no-plots"}, w).exit_code, 0);
-  EXPECT_EQ(bed_cli::slurp(w / "full" / "checkpoint.bin"), bed_cli::slurp(w / "split" / "checkpoint.bin"));
+  EXPECT_EQ(stickslip::testing::slurp(w / "full" / "checkpoint.bin"), stickslip::testing::slurp(w / "split" / "checkpoint.bin"));
   auto records = [](const fs::path& csv) {
     std::string out;
-    std::istringstream lines(bed_cli::slurp(csv));
+    std::istringstream lines(stickslip::testing::slurp(csv));
     long n = 0;
     for (std::string line; std::getline(lines, line);)
       if (!line.empty() && line[0] != '#') out += line + "\n", ++n;
@@ -211,7 +211,7 @@ TEST(BedCli, ARestartIsBitwiseIdenticalAndATruncatedCheckpointIsRefused) {
   ASSERT_EQ(
       run_stickslip({"bed", "--scene", kScene, "--out", "bad", "--quiet", "--no-plots", "--stop-at", "0.5"}, w).exit_code,
       0);
-  const std::string bytes = bed_cli::slurp(w / "bad" / "checkpoint.bin");
+  const std::string bytes = stickslip::testing::slurp(w / "bad" / "checkpoint.bin");
   std::ofstream(w / "bad" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes.substr(0, 1000);
   const auto r = run_stickslip({"bed", "--restart", "bad", "--quiet", "--no-plots"}, w);
   EXPECT_NE(r.exit_code, 0);
@@ -270,7 +270,7 @@ TEST(BedCliDefects, AStillWallAndNoContactRecordsGiveNoNaN) {
                                   "run", "--quiet", "--no-plots"},
                                  w);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string profiles = bed_cli::slurp(w / "run" / "profiles.csv");
+    const std::string profiles = stickslip::testing::slurp(w / "run" / "profiles.csv");
     std::string data;
     std::istringstream lines(profiles);
     for (std::string line; std::getline(lines, line);)
@@ -290,11 +290,11 @@ TEST(BedCliDefects, AStillWallAndNoContactRecordsGiveNoNaN) {
 TEST(BedCliDefects, RestartingAFinishedRunIsRefusedAndLeavesItsSummary) {
   const fs::path w = fresh_test_dir();
   ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
-  const std::string before = bed_cli::slurp(w / "run" / "summary.json");
+  const std::string before = stickslip::testing::slurp(w / "run" / "summary.json");
   const auto r = run_stickslip({"bed", "--restart", "run", "--quiet", "--no-plots"}, w);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "finished")) << r.err;
-  EXPECT_EQ(bed_cli::slurp(w / "run" / "summary.json"), before);
+  EXPECT_EQ(stickslip::testing::slurp(w / "run" / "summary.json"), before);
 }
 
 // Defect 12: outputs record paths inside the repository relative to it, not the machine's.
@@ -304,7 +304,7 @@ TEST(BedCliDefects, TheRecordedCommandHasNoAbsoluteRepositoryPath) {
   const std::string command = summary_of(w / "run").at("command");
   EXPECT_FALSE(contains(command, STICKSLIP_SOURCE_DIR)) << command;
   EXPECT_TRUE(contains(command, " tests/bulk/small_scene.json")) << command;
-  EXPECT_FALSE(contains(bed_cli::slurp(w / "run" / "profiles.csv"), STICKSLIP_SOURCE_DIR));
+  EXPECT_FALSE(contains(stickslip::testing::slurp(w / "run" / "profiles.csv"), STICKSLIP_SOURCE_DIR));
 }
 
 // Defect 7 (bed part): --export-lammps of a directory left d.data and .d.tmp behind.

@@ -76,7 +76,9 @@ TEST(EventEngine, PairCollisionsConserveLinearAndAngularMomentum) {
       const auto p = dynamic_cast<const EventEngine&>(bed.engine()).map().at(contact::ContactKind::pair,
                                                                              r.impact_angle_deg);
       EXPECT_NEAR(r.e_n, p.e_n, 1e-9);
-      if (r.impact_angle_deg > 1e-3) EXPECT_NEAR(r.beta, p.beta, 1e-8);
+      if (r.impact_angle_deg > 1e-3) {
+        EXPECT_NEAR(r.beta, p.beta, 1e-8);
+      }
     }
   }
   EXPECT_GT(pairs, 100);
