@@ -45,16 +45,8 @@ double Scene::velocity_unit() const {
 
 double Scene::dt(const Stage& s) const { return contact_time() / s.steps_per_tc; }
 
-double Scene::wall_position(double t) const {
-  const double phase = 2.0 * std::numbers::pi * frequency * t;
-  return wall_motion == WallMotion::sine ? amplitude * std::sin(phase) : amplitude * (1.0 - std::cos(phase));
-}
-
-double Scene::wall_velocity(double t) const {
-  const double omega = 2.0 * std::numbers::pi * frequency;
-  const double phase = omega * t;
-  return wall_motion == WallMotion::sine ? amplitude * omega * std::cos(phase) : amplitude * omega * std::sin(phase);
-}
+double Scene::wall_position(double t) const { return bulk::wall_position(wall_motion, amplitude, frequency, t); }
+double Scene::wall_velocity(double t) const { return bulk::wall_velocity(wall_motion, amplitude, frequency, t); }
 
 double Scene::wall_min() const { return wall_motion == WallMotion::sine ? -amplitude : 0.0; }
 double Scene::wall_max() const { return wall_motion == WallMotion::sine ? amplitude : 2.0 * amplitude; }

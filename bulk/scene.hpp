@@ -2,7 +2,9 @@
 // The vibrated-bed scene as plain data (bulk/README.md "Scene"): everything a run needs, read
 // from a JSON file (bulk/scenes/default.json is the reference paper's scene), overridden by
 // `--set key=value`, validated before anything is written.
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,18 @@ enum class EventMap { reference, verlet };
 
 // Motion of the bottom wall: z_w(t) = A sin 2πft (paper) or LAMMPS's wiggle A(1 − cos 2πft).
 enum class WallMotion { sine, wiggle };
+
+// z_w(t) and z_w'(t): the one definition of the wall's motion, for both engines (the event
+// engine's collision times and the soft DEM's wall contacts see bitwise the same wall).
+inline double wall_position(WallMotion m, double amplitude, double frequency, double t) {
+  const double phase = 2.0 * std::numbers::pi * frequency * t;
+  return m == WallMotion::sine ? amplitude * std::sin(phase) : amplitude * (1.0 - std::cos(phase));
+}
+inline double wall_velocity(WallMotion m, double amplitude, double frequency, double t) {
+  const double omega = 2.0 * std::numbers::pi * frequency;
+  const double phase = omega * t;
+  return m == WallMotion::sine ? amplitude * omega * std::cos(phase) : amplitude * omega * std::sin(phase);
+}
 
 // One stage of the stage plan: run `duration` at dt = t_c/steps_per_tc, sampling or not.
 struct Stage {

@@ -212,17 +212,9 @@ FreeFlight advance(const FreeFlight& p, double t, double gravity) {
 
 double VibratingWall::angular_frequency() const { return 2.0 * std::numbers::pi * frequency; }
 
-// Same expressions, in the same order, as Scene::wall_position / Scene::wall_velocity.
-double VibratingWall::position(double t) const {
-  const double phase = 2.0 * std::numbers::pi * frequency * t;
-  return motion == WallMotion::sine ? amplitude * std::sin(phase) : amplitude * (1.0 - std::cos(phase));
-}
-
-double VibratingWall::velocity(double t) const {
-  const double omega = 2.0 * std::numbers::pi * frequency;
-  const double phase = omega * t;
-  return motion == WallMotion::sine ? amplitude * omega * std::cos(phase) : amplitude * omega * std::sin(phase);
-}
+// The scene's wall (bulk::wall_position, bulk::wall_velocity): bitwise the same z_w(t), z_w'(t).
+double VibratingWall::position(double t) const { return wall_position(motion, amplitude, frequency, t); }
+double VibratingWall::velocity(double t) const { return wall_velocity(motion, amplitude, frequency, t); }
 
 double VibratingWall::acceleration(double t) const {
   const double omega = angular_frequency();

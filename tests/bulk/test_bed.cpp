@@ -9,19 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "bulk/bed.hpp"
+#include "first_difference.hpp"
 #include "bulk/output.hpp"
 #include "bulk/sampler.hpp"
 
 namespace stickslip::bulk {
 namespace {
-
-// Index of the first differing byte (or −1): keeps failure messages short.
-long first_difference(const std::string& a, const std::string& b) {
-  const std::size_t n = std::min(a.size(), b.size());
-  for (std::size_t i = 0; i < n; ++i)
-    if (a[i] != b[i]) return static_cast<long>(i);
-  return a.size() == b.size() ? -1 : static_cast<long>(n);
-}
 
 // 50 spheres on a 5 d × 5 d base, k_n = 1e4 (t_c ≈ 0.022 √(d/g)), one stage.
 Scene small_scene(double mu, double e_n, double amplitude, double duration, double steps_per_tc = 20.0) {

@@ -6,18 +6,12 @@
 #include <cmath>
 
 #include "bulk/bed.hpp"
+#include "first_difference.hpp"
 #include "bulk/event_engine.hpp"
 #include "bulk/sampler.hpp"
 
 namespace stickslip::bulk {
 namespace {
-
-long first_difference(const std::string& a, const std::string& b) {
-  const std::size_t n = std::min(a.size(), b.size());
-  for (std::size_t i = 0; i < n; ++i)
-    if (a[i] != b[i]) return static_cast<long>(i);
-  return a.size() == b.size() ? -1 : static_cast<long>(n);
-}
 
 // 72 spheres on a 6 d × 6 d base (Nd² = 2), one sampled stage.
 Scene event_scene(double mu, double e_n, double amplitude, double duration) {
