@@ -57,14 +57,17 @@ void finish_contact(ActiveContact& a, const Scene& scene) {
   rec.sliding_fraction = r.contact_duration > 0 ? sliding / r.contact_duration : 0.0;
   rec.e_n = r.e_n;
   rec.beta = r.beta;
-  // measure_outcome gives energies in units of m|G|²; the paper's unit is m U_0².
+  set_energies(rec, r.energy, r.setup.speed, scene);
+}
+
+void set_energies(ContactRecord& rec, const collision::EnergyTerms& e, double speed, const Scene& scene) {
   const double u0 = scene.velocity_unit();
-  const double to_paper = (r.setup.speed * r.setup.speed) / (u0 * u0);
-  rec.delta_E = r.energy.delta_total * to_paper;
-  rec.exchange = r.energy.exchange * to_paper;
-  rec.theta = r.energy.theta;
-  rec.delta_translational = r.energy.delta_translational * to_paper;
-  rec.delta_rotational = r.energy.delta_rotational * to_paper;
+  const double to_paper = (speed * speed) / (u0 * u0);
+  rec.delta_E = e.delta_total * to_paper;
+  rec.exchange = e.exchange * to_paper;
+  rec.theta = e.theta;
+  rec.delta_translational = e.delta_translational * to_paper;
+  rec.delta_rotational = e.delta_rotational * to_paper;
 }
 
 const char* contact_csv_header() {

@@ -51,6 +51,10 @@ struct ActiveContact {
 // Fills the outcome fields of `a.rec` (e_n, β, regime, ΔE, E_exch, Θ) from its pre/post states.
 void finish_contact(ActiveContact& a, const Scene& scene);
 
+// Stores the energy terms of a collision (in units of m|G|², |G| = `speed`, as collision::measure
+// gives them) in the paper's unit m U_0² (m g d when U_0 = 0: Scene::velocity_unit).
+void set_energies(ContactRecord& rec, const collision::EnergyTerms& e, double speed, const Scene& scene);
+
 // Column order of contacts.csv and one row of it.
 const char* contact_csv_header();
 void write_contact_row(std::FILE* f, const ContactRecord& r);

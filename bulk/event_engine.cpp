@@ -205,14 +205,7 @@ void EventEngine::record(int i, int j, const Vec3& normal, const collision::Body
   r.impact_angle_deg = o.angle_deg;
   r.e_n = o.e_n;
   r.beta = o.beta;
-  // measure gives energies in units of m|G|²; the paper's unit is m U_0².
-  const double u0 = scene_.base_velocity();
-  const double to_paper = u0 > 0 ? (o.speed * o.speed) / (u0 * u0) : 1.0;
-  r.delta_E = o.energy.delta_total * to_paper;
-  r.exchange = o.energy.exchange * to_paper;
-  r.theta = o.energy.theta;
-  r.delta_translational = o.energy.delta_translational * to_paper;
-  r.delta_rotational = o.energy.delta_rotational * to_paper;
+  set_energies(r, o.energy, o.speed, scene_);
   log.keep(r);
 }
 
