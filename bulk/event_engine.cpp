@@ -141,7 +141,7 @@ void EventEngine::predict_pair_with(int i, int column, double shift_x, double sh
   }
 }
 
-void EventEngine::predict(int i, double now, bool pairs_only_new_columns, int crossing) {
+void EventEngine::predict(int i, double now, int crossing) {
   const int cx = column_[i] % columns_, cy = column_[i] / columns_;
   const double L = scene_.base_length;
   auto neighbour = [&](int dx, int dy) {
@@ -153,7 +153,7 @@ void EventEngine::predict(int i, double now, bool pairs_only_new_columns, int cr
     if (ny >= columns_) ny -= columns_, sy = L;
     predict_pair_with(i, ny * columns_ + nx, sx, sy, now);
   };
-  if (!pairs_only_new_columns) {
+  if (crossing < 0) {
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) neighbour(dx, dy);
     const double g = scene_.gravity;
@@ -288,7 +288,7 @@ void EventEngine::cross(int i, double now) {
   remove_from_column(i);
   insert_into_column(i, ny * columns_ + nx);
   ++crossings_;
-  predict(i, now, true, direction);
+  predict(i, now, direction);
 }
 
 void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) {

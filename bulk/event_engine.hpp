@@ -63,8 +63,9 @@ class EventEngine final : public Engine {
   void insert_into_column(int i, int column);
   void remove_from_column(int i);
   // Schedules the events of particle i from time `now`: pairs with the particles of its 3 × 3
-  // columns (or of the columns of `only_columns` when given), the walls and the next crossing.
-  void predict(int i, double now, bool pairs_only_new_columns = false, int crossing = -1);
+  // columns, the walls and the next crossing; after a crossing (`crossing` = its direction) only
+  // pairs with the row of columns that entered the neighbourhood, and the next crossing.
+  void predict(int i, double now, int crossing = -1);
   void predict_pair_with(int i, int column, double shift_x, double shift_y, double now);
   void collide_pair(int i, int j, double now, bool sampling, ContactLog& log);
   void collide_wall(int i, int wall, double now, bool sampling, ContactLog& log);

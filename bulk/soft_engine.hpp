@@ -41,8 +41,6 @@ class SoftEngine final : public Engine {
   double work() const override { return particle_steps_; }
   std::string_view work_unit() const override { return "particle-steps"; }
 
-  long neighbor_builds() const { return builds_; }
-
  private:
   template <class Law, bool Sampling>
   void advance_steps(long steps, RunClock& clock, ContactLog& log);
