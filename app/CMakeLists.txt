@@ -1,6 +1,15 @@
 # The stickslip executable: main.cpp dispatches; each subcommand registers its options in its own file.
 add_executable(stickslip main.cpp impact_command.cpp table_command.cpp precision_command.cpp bed_command.cpp
-               bed_options.cpp)
-target_link_libraries(stickslip PRIVATE stickslip_collision stickslip_bulk CLI11::CLI11 nlohmann_json::nlohmann_json)
+               bed_options.cpp bed_run.cpp sweep_command.cpp sweep_ranks.cpp)
+target_link_libraries(stickslip PRIVATE stickslip_collision stickslip_bulk CLI11::CLI11 nlohmann_json::nlohmann_json
+                      OpenMP::OpenMP_CXX)
 set_target_properties(stickslip PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(stickslip PRIVATE STICKSLIP_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+# `stickslip sweep` over MPI ranks when started by mpirun (Debian libopenmpi-dev); without MPI the
+# sweep runs in one process. MPI_Init is called by the sweep only, and only under mpirun.
+enable_language(C)  # FindMPI's C component needs it
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  target_link_libraries(stickslip PRIVATE MPI::MPI_C)
+  target_compile_definitions(stickslip PRIVATE STICKSLIP_HAVE_MPI)
+endif()

@@ -1,13 +1,13 @@
 // `stickslip bed`: the vibrated-bed DEM (bulk/).
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "app/bed_run.hpp"
 #include "app/commands.hpp"
 #include "bulk/bed.hpp"
 #include "bulk/output.hpp"
@@ -16,19 +16,6 @@
 namespace stickslip::app {
 
 namespace {
-
-std::string format_seconds(double s) {
-  char buf[64];
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600)
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
-  else if (t >= 60)
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%lds", t);
-  return buf;
-}
 
 // Progress bar with ETA on stderr: redrawn in place on a terminal, a line every 10 s otherwise.
 struct ProgressBar {
@@ -58,15 +45,6 @@ struct ProgressBar {
 }  // namespace
 
 namespace {
-
-// The command line with the repository's absolute prefix removed, so that committed outputs do
-// not record the machine's paths (bench/bed/... instead of /home/.../bench/bed/...).
-std::string relative_to_repository(std::string command) {
-  const std::string root = std::filesystem::path(STICKSLIP_SCRIPTS_DIR).parent_path().string() + "/";
-  for (std::size_t at = command.find(root); at != std::string::npos; at = command.find(root, at))
-    command.erase(at, root.size());
-  return command;
-}
 
 void require_path(const char* option, const std::optional<std::string>& value) {
   if (value && value->empty()) throw contact::ParameterError(option, "\"\"", "a non-empty path");
@@ -107,13 +85,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
       throw contact::ParameterError("--stop-at", *o.stop_at,
                                     "a time after the checkpoint's t = " + std::to_string(bed.clock().time));
   } else {
-    Scene base = o.scene_file ? load_scene(*o.scene_file) : default_scene();
-    nlohmann::json j = to_json(base);
-    for (const auto& a : o.settings) apply_setting(j, a);
-    Scene scene = scene_from_json(j);
-    if (o.time) set_total_time(scene, *o.time);
-    validate(scene);
-    require_memory(scene, available_memory_bytes());  // before the state is allocated
+    Scene scene = checked_scene(scene_json_with_settings(o.scene_file, o.settings), o.time);
     bed = Bed(scene);
   }
   const std::string out = o.out_dir ? *o.out_dir : (o.restart_dir ? *o.restart_dir : "bed_out");
@@ -127,34 +99,22 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   const RunDirectory run_dir(out, same_run, o.force);
 
   ProgressBar bar;
-  const auto t0 = std::chrono::steady_clock::now();
-
-  double last_checkpoint = same_run ? bed.clock().time : -1.0;
   bool completed = false;
   try {
-    completed = bed.run(
-        [&](const Bed& b) {
-          run_dir.checkpoint(b);
-          last_checkpoint = b.clock().time;
-        },
-        o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar), o.stop_at.value_or(0.0));
-  } catch (const BlowUp& e) {
+    completed = run_in_directory(bed, run_dir, info, same_run,
+                                 o.quiet ? std::function<void(const Progress&)>{}
+                                         : std::function<void(const Progress&)>(bar),
+                                 o.stop_at.value_or(0.0), !o.no_plots);
+  } catch (const BlowUp&) {
     if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
-    char kept[64];
-    std::snprintf(kept, sizeof kept, "%.9g", last_checkpoint);
-    throw BlowUp(std::string(e.what()) +
-                 (last_checkpoint >= 0 ? "; the last good checkpoint (t = " + std::string(kept) + ") is kept in " + out
-                                       : "; no checkpoint was written (set checkpoint_interval to keep one)"));
+    throw;
   }
-  info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
   if (!completed) {
-    run_dir.checkpoint(bed);
     std::fprintf(stderr, "stickslip bed: stopped at t = %.6g; continue with: stickslip bed --restart %s\n",
                  bed.clock().time, out.c_str());
     return 0;
   }
-  run_dir.finish(bed, info, !o.no_plots);
   const double rate = info.wall_seconds > 0 ? bed.work() / info.wall_seconds : 0.0;
   std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g %s/s)\n", out.c_str(),
                rate, std::string(bed.engine().work_unit()).c_str());

@@ -56,4 +56,20 @@ struct BedOptions {
 Subcommand add_bed(CLI::App& app);
 int run_bed(const Provenance& inv, const BedOptions& options);
 
+// `stickslip sweep`: the cartesian product of --vary lists over a scene, each point a `bed` run
+// (sweep_command.cpp; README "Sweeps").
+struct SweepOptions {
+  std::optional<std::string> scene_file;   // --scene
+  std::vector<std::string> vary;           // --vary key=v1,v2,...
+  std::vector<std::string> settings;       // --set key=value
+  std::optional<std::string> out_dir;      // --out DIR
+  std::optional<int> jobs;                 // --jobs N (default: the cores)
+  std::optional<std::string> restart_dir;  // --restart DIR
+  bool no_plots = false;
+  bool quiet = false;
+  bool force = false;
+};
+Subcommand add_sweep(CLI::App& app);
+int run_sweep(const Provenance& inv, const SweepOptions& options);
+
 }  // namespace stickslip::app
