@@ -12,4 +12,5 @@ find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
   target_link_libraries(stickslip PRIVATE MPI::MPI_C)
   target_compile_definitions(stickslip PRIVATE STICKSLIP_HAVE_MPI)
+  set_property(GLOBAL PROPERTY STICKSLIP_HAVE_MPI ON)  # tests/: the 2-rank sweep test
 endif()

@@ -53,6 +53,20 @@ target_compile_definitions(test_app PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stic
                            STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/app_tmp")
 add_dependencies(test_app stickslip)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
+# `stickslip sweep` (tests/app/test_sweep_cli.cpp); the 2-rank test only where mpirun is installed.
+add_executable(test_sweep_cli app/test_sweep_cli.cpp)
+target_link_libraries(test_sweep_cli PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(test_sweep_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_sweep_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"
+                           STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/sweep_tmp")
+find_program(STICKSLIP_MPIRUN_PROGRAM mpirun)
+get_property(stickslip_have_mpi GLOBAL PROPERTY STICKSLIP_HAVE_MPI)
+if(STICKSLIP_MPIRUN_PROGRAM AND stickslip_have_mpi)
+  target_compile_definitions(test_sweep_cli PRIVATE STICKSLIP_MPIRUN="${STICKSLIP_MPIRUN_PROGRAM}")
+endif()
+add_dependencies(test_sweep_cli stickslip)
+gtest_discover_tests(test_sweep_cli DISCOVERY_TIMEOUT 60)
 # The version of a build from a tree without .git (the scratch directory is outside any checkout).
 add_test(NAME version_without_git
          COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DWORK=/tmp/stickslip_version_test_${PROJECT_VERSION}

@@ -46,9 +46,12 @@ inline fs::path fresh_test_dir() {
 // A running `stickslip ARGS...` in `cwd`; stdout and stderr go to files there (tag in their names).
 class Process {
  public:
-  Process(const std::vector<std::string>& args, const fs::path& cwd, const std::string& tag = "cli")
+  // `program`: what runs `stickslip ARGS...` (empty: the executable itself; e.g. mpirun ... stickslip).
+  Process(const std::vector<std::string>& args, const fs::path& cwd, const std::string& tag = "cli",
+          const std::vector<std::string>& program = {})
       : out_file_(cwd / ("." + tag + "_stdout")), err_file_(cwd / ("." + tag + "_stderr")) {
-    std::vector<std::string> all{STICKSLIP_BINARY};
+    std::vector<std::string> all = program;
+    all.push_back(STICKSLIP_BINARY);
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (auto& a : all) argv.push_back(a.data());
