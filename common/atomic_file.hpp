@@ -41,9 +41,10 @@ inline std::runtime_error os_error(const std::string& what, const fs::path& p, i
   return std::runtime_error(what + " " + p.string() + ": " + std::strerror(err));
 }
 
-// "-PID-XXXXXXXX": unique among live processes (pid) and among one process's calls (random).
+// "-PID-XXXXXXXX": unique among live processes (pid) and among one process's calls (random; one
+// generator per thread, since the sweep writes several run directories from concurrent threads).
 inline std::string unique_suffix() {
-  static std::mt19937_64 bits{std::random_device{}() ^ (static_cast<std::uint64_t>(::getpid()) << 32)};
+  thread_local std::mt19937_64 bits{std::random_device{}() ^ (static_cast<std::uint64_t>(::getpid()) << 32)};
   char buf[48];
   std::snprintf(buf, sizeof buf, "-%ld-%08llx", static_cast<long>(::getpid()),
                 static_cast<unsigned long long>(bits() & 0xffffffffULL));

@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(cmake g++ make git
           libsundials-dev libgsl-dev libbenchmark-dev libgtest-dev
-          libcli11-dev nlohmann-json3-dev libomp-dev python3-matplotlib)
+          libcli11-dev nlohmann-json3-dev libomp-dev python3-matplotlib
+          libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -155,6 +155,28 @@ TEST(SweepCli, APointsSummaryEqualsAPlainBedRunWithTheSameOverrides) {
   EXPECT_TRUE(point.at("K").is_number());
 }
 
+// Points run side by side (--jobs 2, one Bed per thread, the event engine's collision maps built
+// concurrently) give the table of points run one after the other.
+TEST(SweepCli, PointsRunInParallelThreadsGiveTheSerialTable) {
+  const fs::path w = fresh_test_dir();
+  const std::vector<std::string> event{"--set", "engine=event"};
+  auto args = [&](const std::string& out, const std::string& jobs) {
+    auto a = sweep_args({"--out", out, "--jobs", jobs});
+    a.insert(a.end(), event.begin(), event.end());
+    return a;
+  };
+  const auto serial = run_stickslip(args("serial", "1"), w);
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  const auto parallel = run_stickslip(args("parallel", "2"), w);
+  ASSERT_EQ(parallel.exit_code, 0) << parallel.err;
+  const Table t = read_table(w / "parallel" / "sweep.csv");
+  ASSERT_EQ(t.rows.size(), 4u);
+  const std::size_t engine = std::find(t.header.begin(), t.header.end(), "engine") - t.header.begin();
+  ASSERT_LT(engine, t.header.size());
+  EXPECT_EQ(t.rows[0][engine], "event");
+  EXPECT_EQ(comparable(t), comparable(read_table(w / "serial" / "sweep.csv")));
+}
+
 // Killed (SIGKILL) after its first point finished and while the second was running, then
 // continued with --restart: the first is kept, the second resumed from its checkpoint, and
 // sweep.csv equals an uninterrupted sweep's (up to the wall-clock columns).
