@@ -338,8 +338,25 @@ bool make_plots(const fs::path& dir, std::size_t varied) {
 
 }  // namespace
 
+namespace {
+
+int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOptions& o);
+
+}  // namespace
+
 int run_sweep(const Provenance& inv, const SweepOptions& o) {
   const SweepRanks ranks;
+  try {
+    return run_sweep_on(ranks, inv, o);
+  } catch (const ParameterError&) {
+    if (ranks.root()) throw;
+    return 2;  // every rank refuses the same input; rank 0 alone says so
+  }
+}
+
+namespace {
+
+int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOptions& o) {
   const Provenance provenance{relative_to_repository(inv.command_line), inv.version};
   auto error_out = [&](const std::string& text) {
     if (ranks.root()) std::fprintf(stderr, "%s", text.c_str());
@@ -506,6 +523,8 @@ int run_sweep(const Provenance& inv, const SweepOptions& o) {
                format_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()).c_str());
   return failed ? 1 : 0;
 }
+
+}  // namespace
 
 Subcommand add_sweep(CLI::App& app) {
   auto* sweep = app.add_subcommand(

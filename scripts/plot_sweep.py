@@ -21,9 +21,18 @@ PLOTS = [
     ("K", ["K"], "K = KE_T/KE_R (height average)"),
     ("K_number_weighted", ["K_number_weighted"], "K, number-weighted"),
     ("U0_sq_over_T_o_fit", ["U0_sq_over_T_o_fit"], "U_0^2 / T_o (fit)"),
-    ("theta", ["theta_q1", "theta_q2", "theta_q3"], "Theta quartiles (Q1, Q2, Q3)"),
-    ("regimes", ["gross_sliding_fraction", "stick_slip_fraction", "sticking_fraction"], "regime fractions"),
+    ("theta", "theta_", "Theta = E_exch/Delta E: quartiles and ratios"),
+    ("regimes", "_fraction", "regime fractions"),
 ]
+# A pattern instead of a list: every column starting (theta_) or ending (_fraction) with it, so that
+# observables added to summary.json later are plotted too.
+
+
+def matching(pattern, header):
+    if isinstance(pattern, list):
+        return [c for c in pattern if c in header]
+    return [c for c in header if (c.startswith(pattern) if pattern.endswith("_") else c.endswith(pattern))
+            and not c.endswith("_stderr")]
 
 
 def number(text):
@@ -65,21 +74,24 @@ def main(out, nvaried):
     for r, x in zip(rows, xs):
         groups.setdefault(tuple(r[1:nvaried]), []).append((x, r))
     for name, columns, title in PLOTS:
-        columns = [c for c in columns if c in col]
+        columns = matching(columns, header[nvaried:])
         if not columns:
             continue
         fig, ax = plt.subplots(figsize=(6.4, 4.4))
-        for group, members in sorted(groups.items()):
+        # Colour by observable and line style by group when there are several observables.
+        styles = ["-", "--", ":", "-."]
+        for g, (group, members) in enumerate(sorted(groups.items())):
             members.sort(key=lambda m: m[0])
             label_group = ", ".join("%s = %s" % (k, v) for k, v in zip(others, group))
-            for c in columns:
+            for n, c in enumerate(columns):
                 y = [number(m[1][col[c]]) for m in members]
                 err = None
                 if c + "_stderr" in col:
                     err = [number(m[1][col[c + "_stderr"]]) for m in members]
                     err = [0.0 if math.isnan(e) else e for e in err]
                 label = ", ".join(s for s in (c if len(columns) > 1 else "", label_group) if s)
-                ax.errorbar([m[0] for m in members], y, yerr=err, marker="o", capsize=3, label=label or None)
+                style = {"color": "C%d" % (n % 10), "linestyle": styles[g % len(styles)]} if len(columns) > 1 else {}
+                ax.errorbar([m[0] for m in members], y, yerr=err, marker="o", capsize=3, label=label or None, **style)
         if logx:
             ax.set_xscale("log")
         ax.set_xlabel(xkey)
