@@ -56,7 +56,7 @@ gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
 # `stickslip sweep` (tests/app/test_sweep_cli.cpp); the 2-rank test only where mpirun is installed.
 add_executable(test_sweep_cli app/test_sweep_cli.cpp)
 target_link_libraries(test_sweep_cli PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-target_include_directories(test_sweep_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_sweep_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(test_sweep_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"
                            STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/sweep_tmp")

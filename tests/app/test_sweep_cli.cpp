@@ -10,7 +10,7 @@
 #include <sstream>
 #include <thread>
 
-#include "app/cli_runner.hpp"
+#include "cli_runner.hpp"
 
 namespace stickslip::app {
 namespace {
