@@ -460,7 +460,7 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
   const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(mine.size())));
   // The event engine builds its collision map with OpenMP: one thread per point when points run
   // side by side, so that jobs × ranks threads share the cores instead of oversubscribing them.
-  const bool one_omp_thread = jobs > 1 || ranks.local_size() > 1;
+  const bool one_omp_thread = threads > 1 || ranks.local_size() > 1;
   const std::string who = ranks.size() > 1 ? "stickslip sweep [rank " + std::to_string(ranks.rank()) + "/" +
                                                  std::to_string(ranks.size()) + "]"
                                            : "stickslip sweep";
