@@ -271,6 +271,11 @@ TEST(SweepCli, AnExistingDirectoryIsRefusedUnlessForcedAndASecondConcurrentSweep
 TEST(SweepMpi, TwoRanksGiveTheTableOfOneProcess) {
   const fs::path w = fresh_test_dir();
   ASSERT_EQ(run_stickslip(sweep_args({"--out", "one", "--jobs", "1"}), w).exit_code, 0);
+#ifdef __SANITIZE_ADDRESS__
+  // OpenMPI leaves allocations of its dlclose'd components at MPI_Finalize (stacks of unknown
+  // modules, not suppressible by name); the sweep's own code is leak-checked by the tests above.
+  ::setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
+#endif
   const auto r = Process(sweep_args({"--out", "two", "--jobs", "1"}, /*quiet=*/false), w, "mpirun",
                          {STICKSLIP_MPIRUN, "--allow-run-as-root", "--oversubscribe", "-np", "2"})
                      .wait();
