@@ -21,7 +21,7 @@ namespace {
 using namespace checkpoint_io;
 
 constexpr char kMagic[8] = {'S', 'T', 'S', 'L', 'B', 'E', 'D', '\0'};
-constexpr std::uint32_t kFormatVersion = 2;
+constexpr std::uint32_t kFormatVersion = 3;  // 3: contact records carry delta_E_tangential
 
 void put_clock(Writer& w, const RunClock& c) {
   w.put<std::int32_t>(c.stage);

@@ -102,7 +102,7 @@ inline void put_record(Writer& w, const ContactRecord& c) {
   w.put<std::uint8_t>(c.binary);
   w.put<std::uint8_t>(static_cast<std::uint8_t>(c.regime));
   for (double v : {c.sliding_fraction, c.impact_angle_deg, c.e_n, c.beta, c.delta_E, c.exchange, c.theta,
-                   c.delta_translational, c.delta_rotational, c.speed})
+                   c.delta_translational, c.delta_rotational, c.speed, c.delta_E_tangential})
     w.put(v);
 }
 inline void get_record(Reader& r, ContactRecord& c) {
@@ -116,7 +116,7 @@ inline void get_record(Reader& r, ContactRecord& c) {
   c.binary = r.get<std::uint8_t>() != 0;
   c.regime = static_cast<collision::Regime>(r.get<std::uint8_t>());
   for (double* v : {&c.sliding_fraction, &c.impact_angle_deg, &c.e_n, &c.beta, &c.delta_E, &c.exchange, &c.theta,
-                    &c.delta_translational, &c.delta_rotational, &c.speed})
+                    &c.delta_translational, &c.delta_rotational, &c.speed, &c.delta_E_tangential})
     r.get(*v);
 }
 inline void put_phases(Writer& w, const std::vector<collision::ContactPhase>& phases) {

@@ -66,6 +66,7 @@ void set_energies(ContactRecord& rec, const collision::EnergyTerms& e, double sp
   rec.delta_E = e.delta_total * to_paper;
   rec.exchange = e.exchange * to_paper;
   rec.theta = e.theta;
+  rec.delta_E_tangential = e.tangential_loss * to_paper;
   rec.delta_translational = e.delta_translational * to_paper;
   rec.delta_rotational = e.delta_rotational * to_paper;
 }
@@ -74,7 +75,7 @@ const char* contact_csv_header() {
   return "i,j,kind,t_start,t_end,nx,ny,nz,"
          "pre_vix,pre_viy,pre_viz,pre_vjx,pre_vjy,pre_vjz,pre_wix,pre_wiy,pre_wiz,pre_wjx,pre_wjy,pre_wjz,"
          "post_vix,post_viy,post_viz,post_vjx,post_vjy,post_vjz,post_wix,post_wiy,post_wiz,post_wjx,post_wjy,post_wjz,"
-         "speed,impact_angle_deg,e_n,beta,binary,regime,sliding_fraction,delta_E,delta_E_tr,delta_E_rot,E_exch,Theta";
+         "speed,impact_angle_deg,e_n,beta,binary,regime,sliding_fraction,delta_E,delta_E_tr,delta_E_rot,E_exch,Theta,delta_E_tangential";
 }
 
 void write_contact_row(std::FILE* f, const ContactRecord& r) {
@@ -83,9 +84,9 @@ void write_contact_row(std::FILE* f, const ContactRecord& r) {
                r.normal.z);
   for (const collision::BodyState* s : {&r.pre, &r.post})
     for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j}) std::fprintf(f, ",%.9g,%.9g,%.9g", v->x, v->y, v->z);
-  std::fprintf(f, ",%.9g,%.6f,%.9g,%.9g,%d,%s,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.speed, r.impact_angle_deg, r.e_n,
+  std::fprintf(f, ",%.9g,%.6f,%.9g,%.9g,%d,%s,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.speed, r.impact_angle_deg, r.e_n,
                r.beta, r.binary ? 1 : 0, std::string(collision::to_string(r.regime)).c_str(), r.sliding_fraction,
-               r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta);
+               r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta, r.delta_E_tangential);
 }
 
 }  // namespace stickslip::bulk

@@ -32,6 +32,7 @@ struct ContactRecord {
   double delta_E = 0.0;           // ΔE, post − pre kinetic energy (≤ 0)
   double exchange = 0.0;          // E_exch = η₂ |Ω_ij · (n̂ × G)|
   double theta = 0.0;             // Θ = E_exch/|ΔE|
+  double delta_E_tangential = 0.0;  // the paper's Fig. 5a ΔE: (Î/(1+Î))(1 − β²)/4 |r̂ × G|² (pair), ≥ 0
   double delta_translational = 0.0, delta_rotational = 0.0;
   double speed = 0.0;             // |G| of the pre-collision contact point [√(gd)]
 };

@@ -153,6 +153,23 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   j["gross_sliding_fraction"] = cs.gross_sliding_fraction;
   j["sticking_fraction"] = cs.sticking_fraction;
   j["stick_slip_fraction"] = cs.stick_slip_fraction;
+  for (int k = 0; k < 3; ++k) j["delta_E_tangential_q" + std::to_string(k + 1)] = num(cs.q_tangential[k]);
+  j["beta_sliding_fraction"] = cs.beta_sliding_fraction;
+  j["beta_positive_fraction"] = cs.beta_positive_fraction;
+  j["beta_stick_slip_fraction"] = cs.beta_stick_slip_fraction;
+  j["beta_sticking_fraction"] = cs.beta_sticking_fraction;
+  j["beta_sticking_threshold"] = kBetaStickingThreshold;
+  {
+    json at = json::object();
+    for (int k = 0; k < 4; ++k) {
+      char key[16];
+      std::snprintf(key, sizeof key, "%g", kBetaStickingThresholds[k]);
+      at[key] = cs.beta_sticking_fraction_at[k];
+    }
+    j["beta_sticking_fraction_by_threshold"] = at;
+  }
+  j["theta_Q2_ratio_tangential"] = num(cs.theta_Q2_ratio_tangential);
+  j["theta_Q2_ratio_total"] = num(cs.theta_Q2_ratio_total);
   j["contacts"] = cs.contacts;
   j["contacts_recorded"] = cs.recorded;
   j["binary_contacts_recorded"] = cs.binary;
@@ -183,7 +200,13 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
       "standard errors over `blocks` equal blocks of the sampled time",
       "T_o_fit is dimensional (units g d) from ln(volume fraction) = c - g z/T_o over T_o_fit_range; "
       "T_o_eq6..8 are the paper's eqs. (6)-(8) with the median binary pair beta",
-      "contact quartiles are over recorded binary pair contacts; energies in m U_0^2"};
+      "contact quartiles are over recorded binary pair contacts; energies in m U_0^2",
+      "regimes two ways: gross_sliding/sticking/stick_slip_fraction from the stick/slip log of each contact; "
+      "beta_*_fraction the paper's classes by beta (sliding beta <= 0, positive = the paper's stick-slip 0 < beta <= 1, "
+      "split at beta_sticking_threshold into stick_slip and sticking)",
+      "Theta three ways: theta_Q2_ratio_tangential = Q2(E_exch)/Q2(delta_E_tangential), the paper's Fig. 5 "
+      "(delta_E_tangential = I/(1+I) (1 - beta^2)/4 |r x G|^2); theta_Q2_ratio_total = Q2(E_exch)/Q2(-delta_E) with "
+      "the total loss; theta_q2 = median of the per-contact E_exch/|delta_E|"};
   if (st.samples == 0)
     j["notes"].push_back("no samples: the sampling stages are shorter than sample_interval (or none samples); "
                          "every profile statistic is null");

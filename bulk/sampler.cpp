@@ -308,8 +308,9 @@ ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, 
   ContactStatistics cs;
   cs.contacts = contacts;
   cs.recorded = static_cast<long>(records.size());
-  std::vector<double> de, ex, th, be;
+  std::vector<double> de, ex, th, be, dt;
   long gross = 0, stick = 0, slip = 0;
+  long beta_nonpositive = 0, beta_sticking = 0, beta_at[4] = {};
   for (const auto& r : records) {
     if (!r.binary) continue;
     ++cs.binary;
@@ -319,6 +320,11 @@ ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, 
     ex.push_back(r.exchange);
     th.push_back(r.theta);
     be.push_back(r.beta);
+    dt.push_back(r.delta_E_tangential);
+    if (r.beta <= 0.0) ++beta_nonpositive;
+    if (r.beta >= kBetaStickingThreshold) ++beta_sticking;
+    for (int k = 0; k < 4; ++k)
+      if (r.beta >= kBetaStickingThresholds[k]) ++beta_at[k];
     switch (r.regime) {
       case collision::Regime::gross_sliding: ++gross; break;
       case collision::Regime::sticking: ++stick; break;
@@ -329,11 +335,20 @@ ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, 
   quartiles(ex, cs.q[1]);
   quartiles(th, cs.q[2]);
   quartiles(be, cs.q[3]);
+  quartiles(dt, cs.q_tangential);
+  // ΔE ≤ 0 is post − pre: the median loss is −Q2(ΔE).
+  cs.theta_Q2_ratio_tangential = cs.q[1][1] / cs.q_tangential[1];
+  cs.theta_Q2_ratio_total = cs.q[1][1] / -cs.q[0][1];
   const double n = static_cast<double>(cs.pair_binary);
   if (n > 0) {
     cs.gross_sliding_fraction = gross / n;
     cs.sticking_fraction = stick / n;
     cs.stick_slip_fraction = slip / n;
+    cs.beta_sliding_fraction = beta_nonpositive / n;
+    cs.beta_positive_fraction = 1.0 - cs.beta_sliding_fraction;
+    cs.beta_sticking_fraction = beta_sticking / n;
+    cs.beta_stick_slip_fraction = cs.beta_positive_fraction - cs.beta_sticking_fraction;
+    for (int k = 0; k < 4; ++k) cs.beta_sticking_fraction_at[k] = beta_at[k] / n;
   }
   return cs;
 }

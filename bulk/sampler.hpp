@@ -67,12 +67,30 @@ struct BedStatistics {
   double T_Ro_over_T_o = 0;  // count-weighted mean of T_R/T over the fit range
 };
 
+// The paper's classes of a collision by its β (Tiwari, Bose & Kumaran, arXiv:2509.00474): sliding
+// if β ≤ 0 (−1 ≤ β ≤ 0 in the paper; a measured β below −1 counts as sliding), stick-slip if
+// 0 < β ≤ 1, within which β ≈ +1 is "sticking": here β ≥ kBetaStickingThreshold. The threshold is
+// ours (the paper gives none); summary.json carries the sticking fraction at the thresholds of
+// kBetaStickingThresholds too, to show its effect.
+inline constexpr double kBetaStickingThreshold = 0.9;
+inline constexpr double kBetaStickingThresholds[4] = {0.8, 0.9, 0.95, 0.99};
+
 struct ContactStatistics {
   long contacts = 0;             // all contacts that ended in sampling stages
   long recorded = 0;             // those with a record (≤ max_contact_records)
   long binary = 0;
   double q[4][3] = {};           // quartiles (Q1, Q2, Q3) of ΔE, E_exch, Θ, β over binary pair contacts
-  double gross_sliding_fraction = 0, sticking_fraction = 0, stick_slip_fraction = 0;  // binary contacts
+  double q_tangential[3] = {};   // quartiles of the paper's Fig. 5a ΔE (ContactRecord::delta_E_tangential)
+  // Mechanical regime from the stick/slip log of the contact (binary pair contacts).
+  double gross_sliding_fraction = 0, sticking_fraction = 0, stick_slip_fraction = 0;
+  // The paper's classes by β (binary pair contacts): β ≤ 0; β > 0 (the paper's stick-slip, sticking
+  // included), split into 0 < β < kBetaStickingThreshold and β ≥ kBetaStickingThreshold.
+  double beta_sliding_fraction = 0, beta_positive_fraction = 0, beta_stick_slip_fraction = 0,
+         beta_sticking_fraction = 0;
+  double beta_sticking_fraction_at[4] = {};  // β ≥ kBetaStickingThresholds[k]
+  // Θ three ways: Q2(E_exch)/Q2(paper's tangential ΔE) (the paper's Fig. 5c), Q2(E_exch)/Q2(|ΔE|)
+  // with the total loss, and q[2][1], the median of the per-contact E_exch/|ΔE|. NaN without contacts.
+  double theta_Q2_ratio_tangential = 0, theta_Q2_ratio_total = 0;
   long pair_binary = 0;
 };
 

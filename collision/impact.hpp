@@ -54,6 +54,7 @@ struct EnergyTerms {
   double exchange = 0.0;             // E_exch = η₂ |Ω_ij · (n̂ × G)|, zero without pre-collision spin
   double theta = 0.0;                // Θ = E_exch / |ΔE|  (0 when ΔE = 0)
   double delta_total_formula = 0.0;  // eq. (3) from the pre-collision state, e_n and β (wall: reduced mass m)
+  double tangential_loss = 0.0;      // −(tangential term of eq. (3)) ≥ 0: the paper's Fig. 5a ΔE
 };
 
 // One stretch of contact time in which the Coulomb cap is active (sliding) or not (sticking).

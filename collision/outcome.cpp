@@ -85,8 +85,8 @@ Outcome measure(const BodyState& pre, const BodyState& post, const Vec3& n, Cont
   e.exchange = eta2 * std::abs(dot(Omega, cross(n, gs)));
   e.theta = e.delta_total != 0.0 ? e.exchange / std::abs(e.delta_total) : 0.0;
   const double gn = g0.normal / speed;
-  e.delta_total_formula = -0.5 * reduced * (1 - o.e_n * o.e_n) * gn * gn -
-                          I_hat / (1 + I_hat) * 0.5 * reduced * (1 - o.beta * o.beta) * norm2(gs);
+  e.tangential_loss = I_hat / (1 + I_hat) * 0.5 * reduced * (1 - o.beta * o.beta) * norm2(gs);
+  e.delta_total_formula = -0.5 * reduced * (1 - o.e_n * o.e_n) * gn * gn - e.tangential_loss;
   return o;
 }
 

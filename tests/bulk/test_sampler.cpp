@@ -114,5 +114,45 @@ TEST(Sampler, HeightAverageIgnoresCentresOverlappingTheBase) {
   EXPECT_NEAR(st.K, 1.0, 0.05);          // ... but not in the height average
 }
 
+// The paper's classes by β and Θ three ways, on records whose values are known: only binary pair
+// contacts count; β ≤ 0 sliding, β > 0 the paper's stick-slip, β ≥ 0.9 of those sticking.
+TEST(ContactStatistics, PaperClassesByBetaAndThetaThreeWays) {
+  std::vector<ContactRecord> records;
+  const double betas[10] = {-1.02, -1.0, -0.5, 0.0, 0.2, 0.5, 0.85, 0.9, 0.96, 1.0};
+  for (int k = 0; k < 10; ++k) {
+    ContactRecord r;
+    r.i = k;
+    r.j = k + 1;
+    r.beta = betas[k];
+    r.delta_E = -2.0 * (k + 1);          // total loss 2, 4, ..., 20: median 11
+    r.delta_E_tangential = 0.5 * (k + 1);  // 0.5 ... 5: median 2.75
+    r.exchange = 0.1 * (k + 1);           // median 0.55
+    r.theta = r.exchange / -r.delta_E;    // 0.05 for every contact
+    records.push_back(r);
+  }
+  ContactRecord wall = records[0], multi = records[9];
+  wall.j = kBottomWall;
+  wall.beta = 1.0;
+  multi.binary = false;
+  multi.beta = -1.0;
+  records.push_back(wall);
+  records.push_back(multi);
+  const ContactStatistics cs = contact_statistics(records, 12);
+  EXPECT_EQ(cs.pair_binary, 10);
+  EXPECT_DOUBLE_EQ(cs.beta_sliding_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(cs.beta_positive_fraction, 0.6);
+  EXPECT_DOUBLE_EQ(cs.beta_sticking_fraction, 0.3);
+  EXPECT_DOUBLE_EQ(cs.beta_stick_slip_fraction, 0.3);
+  EXPECT_DOUBLE_EQ(cs.beta_sticking_fraction_at[0], 0.4);  // β ≥ 0.8
+  EXPECT_DOUBLE_EQ(cs.beta_sticking_fraction_at[3], 0.1);  // β ≥ 0.99
+  EXPECT_DOUBLE_EQ(cs.q_tangential[1], 2.75);
+  EXPECT_DOUBLE_EQ(cs.theta_Q2_ratio_tangential, 0.55 / 2.75);
+  EXPECT_DOUBLE_EQ(cs.theta_Q2_ratio_total, 0.55 / 11.0);
+  EXPECT_DOUBLE_EQ(cs.q[2][1], 0.05);
+  const ContactStatistics none = contact_statistics({}, 0);
+  EXPECT_TRUE(std::isnan(none.theta_Q2_ratio_tangential));
+  EXPECT_TRUE(std::isnan(none.theta_Q2_ratio_total));
+}
+
 }  // namespace
 }  // namespace stickslip::bulk

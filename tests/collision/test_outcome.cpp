@@ -143,6 +143,29 @@ TEST(Outcome, EnergyChangeIsEquationThree) {
   }
 }
 
+// The paper's Fig. 5a ΔE: the tangential term of eq. (3) as a loss, (Î/(1+Î))(m_red/2)(1 − β²)|v_s|²
+// ((Î/(1+Î))(1 − β²)/4 |r̂ × G|² for a pair of unit mass). With e_n = 1 it is the whole loss.
+TEST(Outcome, TangentialLossIsTheTangentialTermOfEquationThree) {
+  std::mt19937_64 rng(23);
+  const double I_hat = contact::kInertiaFactor;
+  for (ContactKind kind : {ContactKind::pair, ContactKind::wall}) {
+    const double m_red = kind == ContactKind::pair ? 0.5 * kMass : kMass;
+    for (int i = 0; i < 500; ++i) {
+      Case c = random_case(rng, kind);
+      const auto g = contact_point_velocity(c.pre, c.n, kind, kDiameter);
+      const double unit = kMass * (g.normal * g.normal + norm2(g.slip));
+      const double closed = I_hat / (1 + I_hat) * 0.5 * m_red * (1 - c.beta * c.beta) * norm2(g.slip) / unit;
+      const Outcome o = measure(c.pre, apply_collision(c.pre, c.n, c.e_n, c.beta, kind, kMass, kDiameter), c.n, kind,
+                                kMass, kDiameter);
+      EXPECT_NEAR(o.energy.tangential_loss, closed, 1e-12) << to_string(kind) << " " << i;
+      EXPECT_GE(o.energy.tangential_loss, -1e-15);
+      const Outcome elastic =
+          measure(c.pre, apply_collision(c.pre, c.n, 1.0, c.beta, kind, kMass, kDiameter), c.n, kind, kMass, kDiameter);
+      EXPECT_NEAR(elastic.energy.delta_total, -elastic.energy.tangential_loss, 1e-12) << to_string(kind) << " " << i;
+    }
+  }
+}
+
 TEST(Outcome, HeadOnIgnoresBetaAndLeavesSpinsAlone) {
   // n̂ = z and spins along n̂: v_s = 0 exactly. β = 0/0 must not leak NaN into the state.
   const Vec3 n{0, 0, 1};
