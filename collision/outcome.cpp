@@ -35,7 +35,9 @@ BodyState apply_collision(const BodyState& pre, const Vec3& n, double e_n, doubl
   // Δv_n = J_n/m_eff and Δv_s = J_t/m_t: the translational and rotational shares of the relative change.
   const Vec3 J = (-(1.0 + e_n) * m_eff * g.normal) * n + (-(1.0 + beta) * m_t) * g.slip;
   const Vec3 dv = J / mass;
-  const Vec3 dw = (R / inertia) * cross(n, J);
+  // n̂ × J_n = 0 exactly in algebra but not in floating point: β = −1 (smooth, no tangential impulse)
+  // leaves the spins exactly as they were.
+  const Vec3 dw = beta == -1.0 ? Vec3{} : (R / inertia) * cross(n, J);
   BodyState post = pre;
   post.v_i += dv;
   post.omega_i += dw;

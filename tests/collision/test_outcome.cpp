@@ -166,6 +166,20 @@ TEST(Outcome, TangentialLossIsTheTangentialTermOfEquationThree) {
   }
 }
 
+// β = −1 is the smooth sphere: no tangential impulse, so the spins stay exactly what they were (a
+// frictionless bed keeps ω ≡ 0 to the last bit; its K is KE_T/0, not KE_T over round-off).
+TEST(Outcome, SmoothCollisionLeavesSpinsExactlyAlone) {
+  std::mt19937_64 rng(29);
+  int changed = 0;
+  for (ContactKind kind : {ContactKind::pair, ContactKind::wall})
+    for (int i = 0; i < 2000; ++i) {
+      const Case c = random_case(rng, kind);
+      const BodyState post = apply_collision(c.pre, c.n, c.e_n, -1.0, kind, kMass, kDiameter);
+      changed += max_abs_diff(post.omega_i, c.pre.omega_i) != 0.0 || max_abs_diff(post.omega_j, c.pre.omega_j) != 0.0;
+    }
+  EXPECT_EQ(changed, 0);
+}
+
 TEST(Outcome, HeadOnIgnoresBetaAndLeavesSpinsAlone) {
   // n̂ = z and spins along n̂: v_s = 0 exactly. β = 0/0 must not leak NaN into the state.
   const Vec3 n{0, 0, 1};
