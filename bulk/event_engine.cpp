@@ -218,8 +218,8 @@ void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactL
   const Vec3 n = (-1.0 / norm(r)) * r;  // from i to j
   const collision::BodyState pre{v_[i], v_[j], w_[i], w_[j]};
   const auto g = collision::contact_point_velocity(pre, n, ContactKind::pair, d);
-  calendar_.invalidate(i);
-  calendar_.invalidate(j);
+  calendar_.renew(i);
+  calendar_.renew(j);
   if (g.normal > 0.0) {
     const bool collapse = collapse_guard(i, now, tc_pair_) || collapse_guard(j, now, tc_pair_);
     const auto p = map_.at(ContactKind::pair, g.angle_deg());
@@ -247,7 +247,7 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
   const Vec3 n{0.0, 0.0, bottom ? -1.0 : 1.0};  // from the particle to the wall
   const collision::BodyState pre{v_[i] - v_wall, Vec3{}, w_[i], Vec3{}};
   const auto g = collision::contact_point_velocity(pre, n, ContactKind::wall, scene_.law.diameter);
-  calendar_.invalidate(i);
+  calendar_.renew(i);
   if (g.normal > 0.0) {
     const bool collapse = collapse_guard(i, now, tc_wall_);
     const auto p = map_.at(ContactKind::wall, g.angle_deg());
@@ -315,13 +315,6 @@ void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sa
     }
     ++events_;
     ++events_this_process_;
-    if (calendar_.size() > compact_above_) {
-      // Stale events are dropped only when they reach the top; clear them out once the heap has
-      // doubled since the last clean-up (at least 8 entries per particle: no thrashing when most
-      // scheduled events are valid).
-      calendar_.compact();
-      compact_above_ = std::max<std::uint64_t>(8 * static_cast<std::uint64_t>(n_) + 1024, 2 * calendar_.size());
-    }
   }
   clock.step_in_stage += quanta;
   clock.time = clock.stage_start_time + static_cast<double>(clock.step_in_stage) * g.quantum;
@@ -442,8 +435,9 @@ void EventEngine::write_state(checkpoint_io::Writer& w) const {
   w.put<std::uint64_t>(members_.size());
   for (const auto& m : members_) w.put_vector(m);
   w.put_vector(calendar_.counters());
-  w.put<std::uint64_t>(calendar_.entries().size());
-  for (const auto& e : calendar_.entries()) put_event(w, e);
+  const std::vector<event::Event> events = calendar_.entries();
+  w.put<std::uint64_t>(events.size());
+  for (const auto& e : events) put_event(w, e);
   for (long c : {pair_collisions_, wall_collisions_, crossings_, tc_model_events_, events_}) w.put(c);
   w.put(compact_above_);
 }

@@ -89,7 +89,7 @@ class EventEngine final : public Engine {
   std::vector<std::int32_t> column_, slot_;
   std::vector<std::vector<std::int32_t>> members_;  // particles of each column
   event::EventCalendar calendar_;
-  std::uint64_t compact_above_ = 0;  // calendar size that triggers the next compaction
+  std::uint64_t compact_above_ = 0;  // unused since the calendar drops stale events itself; kept in the checkpoint layout
 
   long pair_collisions_ = 0, wall_collisions_ = 0, crossings_ = 0, tc_model_events_ = 0;
   long events_ = 0;  // processed (not stale), in the whole run

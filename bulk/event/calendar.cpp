@@ -1,12 +1,76 @@
 #include "bulk/event/calendar.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 #include <utility>
 
 namespace stickslip::bulk::event {
+
+namespace {
+constexpr double kEmpty = std::numeric_limits<double>::infinity();
+constexpr std::uint8_t kTreeStale = 1;   // the list's front changed: its leaf-to-root path is out of date
+constexpr std::uint8_t kFrontStale = 2;  // an entry was removed from the list: its front is unknown
+}  // namespace
+
+EventCalendar::EventCalendar(std::size_t particles) : counters_(particles, 0) { clear(); }
+
+void EventCalendar::clear() {
+  const std::size_t lists = counters_.size() + 1;
+  leaves_ = 1;
+  while (leaves_ < lists) leaves_ *= 2;
+  lists_.assign(leaves_, {});
+  front_.assign(leaves_, -1);
+  front_time_.assign(leaves_, kEmpty);
+  is_dirty_.assign(leaves_, 0);
+  dirty_.clear();
+  size_ = 0;
+  rebuild_tree();
+}
+
+void EventCalendar::rebuild_tree() {
+  tree_.assign(2 * leaves_, 0);
+  for (std::size_t k = 0; k < leaves_; ++k) tree_[leaves_ + k] = static_cast<std::int32_t>(k);
+  for (std::size_t node = leaves_ - 1; node >= 1; --node) {
+    const std::int32_t l = tree_[2 * node], r = tree_[2 * node + 1];
+    tree_[node] = before(l, r) ? l : r;
+  }
+}
+
+void EventCalendar::mark(std::size_t list) {
+  if (!is_dirty_[list]) dirty_.push_back(static_cast<std::int32_t>(list));
+  is_dirty_[list] |= kTreeStale;
+}
+
+void EventCalendar::refresh_front(std::size_t list) {
+  auto& l = lists_[list];
+  std::size_t kept = 0;
+  std::int32_t best = -1;
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    if (is_stale(l[k])) continue;
+    if (kept != k) l[kept] = l[k];
+    if (best < 0 || earlier(l[kept], l[best])) best = static_cast<std::int32_t>(kept);
+    ++kept;
+  }
+  size_ -= l.size() - kept;
+  l.resize(kept);
+  front_[list] = best;
+  front_time_[list] = best < 0 ? kEmpty : l[best].time;
+}
+
+void EventCalendar::update_tree() {
+  for (const std::int32_t list : dirty_) {
+    if (is_dirty_[list] & kFrontStale) refresh_front(list);
+    is_dirty_[list] = 0;
+    for (std::size_t node = (leaves_ + list) / 2; node >= 1; node /= 2) {
+      const std::int32_t l = tree_[2 * node], r = tree_[2 * node + 1];
+      tree_[node] = before(l, r) ? l : r;
+    }
+  }
+  dirty_.clear();
+}
 
 bool EventCalendar::schedule(double time, EventType type, std::int32_t a, std::int32_t b) {
   if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule: time is NaN");
@@ -15,13 +79,32 @@ bool EventCalendar::schedule(double time, EventType type, std::int32_t a, std::i
   for (std::int32_t p : {a, b})
     if (p != kNoParticle && (p < 0 || p >= n))
       throw std::invalid_argument("EventCalendar::schedule: particle " + std::to_string(p) + " out of range");
+  const std::size_t owner = list_of(a);
   if (a != kNoParticle && b != kNoParticle && b < a) std::swap(a, b);
   Event e{time, type, a, b, 0, 0};
   if (a != kNoParticle) e.count_a = counters_[static_cast<std::size_t>(a)];
   if (b != kNoParticle) e.count_b = counters_[static_cast<std::size_t>(b)];
-  heap_.push_back(e);
-  sift_up(heap_.size() - 1);
+  auto& l = lists_[owner];
+  l.push_back(e);
+  ++size_;
+  if (is_dirty_[owner] & kFrontStale) return true;  // the front is found again before the next peek
+  if (front_[owner] < 0 || earlier(e, l[front_[owner]])) {
+    front_[owner] = static_cast<std::int32_t>(l.size() - 1);
+    front_time_[owner] = time;
+    mark(owner);
+  }
   return true;
+}
+
+void EventCalendar::renew(std::int32_t particle) {
+  invalidate(particle);
+  const std::size_t list = static_cast<std::size_t>(particle);
+  size_ -= lists_[list].size();
+  lists_[list].clear();
+  front_[list] = -1;
+  front_time_[list] = kEmpty;
+  is_dirty_[list] &= static_cast<std::uint8_t>(~kFrontStale);
+  mark(list);
 }
 
 bool EventCalendar::is_stale(const Event& e) const {
@@ -29,67 +112,57 @@ bool EventCalendar::is_stale(const Event& e) const {
          (e.b != kNoParticle && counters_[static_cast<std::size_t>(e.b)] != e.count_b);
 }
 
-void EventCalendar::drop_stale_top() {
-  while (!heap_.empty() && is_stale(heap_.front())) {
-    heap_.front() = heap_.back();
-    heap_.pop_back();
-    if (!heap_.empty()) sift_down(0);
-  }
-}
-
 std::optional<Event> EventCalendar::peek() {
-  drop_stale_top();
-  if (heap_.empty()) return std::nullopt;
-  return heap_.front();
+  for (;;) {
+    update_tree();
+    const std::int32_t w = tree_[1];
+    if (front_[w] < 0) return std::nullopt;
+    const Event& e = lists_[w][front_[w]];
+    if (!is_stale(e)) return e;
+    refresh_front(w);  // drops it and the list's other stale entries
+    mark(w);
+  }
 }
 
 std::optional<Event> EventCalendar::pop() {
-  drop_stale_top();
-  if (heap_.empty()) return std::nullopt;
-  const Event top = heap_.front();
-  heap_.front() = heap_.back();
-  heap_.pop_back();
-  if (!heap_.empty()) sift_down(0);
-  return top;
+  const auto e = peek();
+  if (!e) return e;
+  const std::int32_t w = tree_[1];
+  auto& l = lists_[w];
+  l[front_[w]] = l.back();
+  l.pop_back();
+  --size_;
+  mark(w);
+  is_dirty_[w] |= kFrontStale;
+  return e;
 }
 
 void EventCalendar::compact() {
-  std::size_t kept = 0;
-  for (const Event& e : heap_)
-    if (!is_stale(e)) heap_[kept++] = e;
-  heap_.resize(kept);
-  for (std::size_t i = heap_.size() / 2; i-- > 0;) sift_down(i);
+  update_tree();
+  for (std::size_t k = 0; k < leaves_; ++k) refresh_front(k);
+  rebuild_tree();
 }
 
-void EventCalendar::restore(std::vector<Event> heap, std::vector<std::uint64_t> counters) {
-  heap_ = std::move(heap);
+std::vector<Event> EventCalendar::entries() const {
+  std::vector<Event> all;
+  all.reserve(size_);
+  for (const auto& l : lists_)
+    for (const Event& e : l)
+      if (!is_stale(e)) all.push_back(e);
+  std::sort(all.begin(), all.end(), earlier);
+  return all;
+}
+
+void EventCalendar::restore(std::vector<Event> events, std::vector<std::uint64_t> counters) {
   counters_ = std::move(counters);
-  for (std::size_t i = heap_.size() / 2; i-- > 0;) sift_down(i);  // a valid heap whatever the input order
-}
-
-void EventCalendar::sift_up(std::size_t i) {
-  const Event e = heap_[i];
-  while (i > 0) {
-    const std::size_t parent = (i - 1) / 2;
-    if (!earlier(e, heap_[parent])) break;
-    heap_[i] = heap_[parent];
-    i = parent;
+  clear();
+  for (const Event& e : events) {
+    if (is_stale(e)) continue;
+    lists_[list_of(e.a)].push_back(e);
+    ++size_;
   }
-  heap_[i] = e;
-}
-
-void EventCalendar::sift_down(std::size_t i) {
-  const std::size_t n = heap_.size();
-  const Event e = heap_[i];
-  for (;;) {
-    std::size_t child = 2 * i + 1;
-    if (child >= n) break;
-    if (child + 1 < n && earlier(heap_[child + 1], heap_[child])) ++child;
-    if (!earlier(heap_[child], e)) break;
-    heap_[i] = heap_[child];
-    i = child;
-  }
-  heap_[i] = e;
+  for (std::size_t k = 0; k < leaves_; ++k) refresh_front(k);
+  rebuild_tree();
 }
 
 }  // namespace stickslip::bulk::event

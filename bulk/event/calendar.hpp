@@ -1,12 +1,20 @@
 #pragma once
-// The event calendar of the event-driven bed: a binary min-heap of predicted events with lazy
-// invalidation. Every particle has an event counter; an event remembers the counters of its
-// particles when it was scheduled and is stale once either changed (the particle's state changed,
-// so the prediction no longer holds). Stale events are dropped when they reach the top.
+// The event calendar of the event-driven bed, with lazy invalidation. Every particle has an event
+// counter; an event remembers the counters of its particles when it was scheduled and is stale once
+// either changed (the particle's state changed, so the prediction no longer holds).
+//
+// Layout (two levels, the per-particle event lists of the EDMD literature): every event is kept in
+// the list of the particle that scheduled it (its first argument; particle-less events in a list of
+// their own), each list remembers its earliest entry, and a complete binary tournament tree over the
+// lists finds the earliest of those. A particle whose state changed drops its own list at once
+// (`renew`: every entry in it involves that particle); its events in other lists are dropped when
+// they come to the front of their list. Compared with one heap of every prediction (~8 per
+// particle, 14 levels) a scheduled event costs an append, and a processed one a scan of a short
+// list and one leaf-to-root pass of a tree of N leaves.
 //
 // Order: a strict total order on (time, type, a, b, counters), so the sequence of events popped
-// depends only on the set scheduled, not on the order of scheduling or on the heap's layout: runs
-// are bitwise reproducible. Pair events are stored with a < b.
+// depends only on the set of valid events scheduled, not on the order of scheduling, on which list
+// holds an event, or on the layout: runs are bitwise reproducible. Pair events are stored with a < b.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -38,16 +46,18 @@ inline bool earlier(const Event& x, const Event& y) {
 
 class EventCalendar {
  public:
-  explicit EventCalendar(std::size_t particles = 0) : counters_(particles, 0) {}
+  explicit EventCalendar(std::size_t particles = 0);
 
   std::size_t particles() const { return counters_.size(); }
   // Makes every scheduled event of the particle stale (call when its state changes).
   void invalidate(std::int32_t particle) { ++counters_.at(static_cast<std::size_t>(particle)); }
+  // invalidate, and drop the events the particle scheduled itself at once (they are all stale).
+  void renew(std::int32_t particle);
   std::uint64_t counter(std::int32_t particle) const { return counters_.at(static_cast<std::size_t>(particle)); }
 
-  // Schedules an event stamped with the current counters of a and b. A non-finite time (kNever:
-  // no collision predicted) is not scheduled and returns false. NaN times and particle indices out
-  // of range throw std::invalid_argument.
+  // Schedules an event stamped with the current counters of a and b, in a's list. A non-finite
+  // time (kNever: no collision predicted) is not scheduled and returns false. NaN times and
+  // particle indices out of range throw std::invalid_argument.
   bool schedule(double time, EventType type, std::int32_t a, std::int32_t b = kNoParticle);
 
   bool is_stale(const Event& e) const;
@@ -56,22 +66,40 @@ class EventCalendar {
   // The next valid event, removed.
   std::optional<Event> pop();
 
-  std::size_t size() const { return heap_.size(); }  // scheduled, stale ones included
-  void clear() { heap_.clear(); }
-  void compact();  // drops every stale event (O(n)); bounds the heap after many invalidations
+  std::size_t size() const { return size_; }  // scheduled, stale ones included (until dropped)
+  void clear();
+  void compact();  // drops every stale event
 
-  // For checkpoints: the scheduled events (heap order) and the counters, and their restoration.
-  const std::vector<Event>& entries() const { return heap_; }
+  // For checkpoints: the valid events in calendar order (canonical: independent of the lists that
+  // hold them) and the counters, and their restoration (stale entries of the input are dropped).
+  std::vector<Event> entries() const;
   const std::vector<std::uint64_t>& counters() const { return counters_; }
-  void restore(std::vector<Event> heap, std::vector<std::uint64_t> counters);
+  void restore(std::vector<Event> events, std::vector<std::uint64_t> counters);
 
  private:
-  void drop_stale_top();
-  void sift_up(std::size_t i);
-  void sift_down(std::size_t i);
+  std::size_t list_of(std::int32_t particle) const {
+    return particle == kNoParticle ? counters_.size() : static_cast<std::size_t>(particle);
+  }
+  bool before(std::int32_t x, std::int32_t y) const {  // list x's front before list y's
+    const double tx = front_time_[x], ty = front_time_[y];
+    if (tx != ty) return tx < ty;
+    if (front_[x] < 0 || front_[y] < 0) return front_[y] < 0 && front_[x] >= 0;
+    return earlier(lists_[x][front_[x]], lists_[y][front_[y]]);
+  }
+  void refresh_front(std::size_t list);  // drops the list's stale entries, finds its earliest
+  void mark(std::size_t list);           // its front changed: the tree is updated before the next peek
+  void update_tree();
+  void rebuild_tree();
 
-  std::vector<Event> heap_;
   std::vector<std::uint64_t> counters_;
+  std::vector<std::vector<Event>> lists_;  // per particle, plus one for particle-less events
+  std::vector<std::int32_t> front_;        // index of each list's earliest entry, −1 if empty
+  std::vector<double> front_time_;         // its time (kNever if empty)
+  std::vector<std::int32_t> tree_;         // tournament tree: node k holds the winning list of its leaves
+  std::vector<std::int32_t> dirty_;        // lists whose front changed since the last tree update
+  std::vector<std::uint8_t> is_dirty_;
+  std::size_t leaves_ = 1;                 // power of two ≥ number of lists
+  std::size_t size_ = 0;
 };
 
 }  // namespace stickslip::bulk::event
