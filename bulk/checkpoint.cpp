@@ -21,7 +21,7 @@ namespace {
 using namespace checkpoint_io;
 
 constexpr char kMagic[8] = {'S', 'T', 'S', 'L', 'B', 'E', 'D', '\0'};
-constexpr std::uint32_t kFormatVersion = 2;
+constexpr std::uint32_t kFormatVersion = 3;  // 3: the event engine's cells (x, y, z) and canonical calendar
 
 void put_clock(Writer& w, const RunClock& c) {
   w.put<std::int32_t>(c.stage);

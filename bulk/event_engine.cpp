@@ -41,6 +41,15 @@ EventEngine::EventEngine(const Scene& scene, const Particles* initial)
   tc_wall_ = contact::timescales(scene_.law, ContactKind::wall).contact_duration(scene_.law.end_rule);
   columns_ = static_cast<int>(std::floor(scene_.base_length / scene_.law.diameter));
   column_width_ = scene_.base_length / columns_;
+  // Layers of height h = d (the smallest that keeps partners in neighbouring cells) up to the
+  // height that holds the bed: 64 d, or 16 times the height of the bed packed into layers
+  // (N d³/L²) for deeper beds, and never above the lid; one open-ended layer above.
+  const double d = scene_.law.diameter;
+  layer_height_ = d;
+  const double packed = static_cast<double>(scene_.particle_count()) * d * d * d /
+                        (scene_.base_length * scene_.base_length);
+  const double layered = std::min(scene_.top_wall_height, std::max(64.0 * d, 16.0 * packed));
+  layers_ = std::max(1, static_cast<int>(std::ceil(layered / layer_height_)));
   if (initial) start(*initial);
 }
 
@@ -51,16 +60,16 @@ void EventEngine::start(const Particles& initial) {
   w_ = initial.spin;
   t_.assign(n_, 0.0);
   last_collision_.assign(n_, -std::numeric_limits<double>::infinity());
-  column_.assign(n_, 0);
-  slot_.assign(n_, 0);
-  members_.assign(static_cast<std::size_t>(columns_) * columns_, {});
+  cell_.assign(n_, 0);
+  next_.assign(n_, -1);
+  previous_.assign(n_, -1);
+  head_.assign(static_cast<std::size_t>(columns_) * columns_ * layers_, -1);
   calendar_ = event::EventCalendar(static_cast<std::size_t>(n_));
-  compact_above_ = 8 * static_cast<std::uint64_t>(n_) + 1024;
   const double L = scene_.base_length;
   for (int i = 0; i < n_; ++i) {
     x_[i].x -= L * std::floor(x_[i].x / L);
     x_[i].y -= L * std::floor(x_[i].y / L);
-    insert_into_column(i, column_of(x_[i].x, x_[i].y));
+    insert_into_cell(i, cell_of(x_[i].x, x_[i].y, x_[i].z));
   }
   for (int i = 0; i < n_; ++i) predict(i, 0.0);
 }
@@ -68,25 +77,28 @@ void EventEngine::start(const Particles& initial) {
 // ---------------------------------------------------------------------------------------------
 // Columns and free flight
 
-int EventEngine::column_of(double x, double y) const {
+// Cell c = (column) · layers + layer, column = c_y · columns + c_x: a column's layers are adjacent.
+int EventEngine::cell_of(double x, double y, double z) const {
   const int cx = std::clamp(static_cast<int>(std::floor(x / column_width_)), 0, columns_ - 1);
   const int cy = std::clamp(static_cast<int>(std::floor(y / column_width_)), 0, columns_ - 1);
-  return cy * columns_ + cx;
+  const double layer = std::clamp(std::floor(z / layer_height_), 0.0, static_cast<double>(layers_ - 1));
+  return (cy * columns_ + cx) * layers_ + static_cast<int>(layer);
 }
 
-void EventEngine::insert_into_column(int i, int column) {
-  auto& m = members_[column];
-  column_[i] = column;
-  slot_[i] = static_cast<std::int32_t>(m.size());
-  m.push_back(i);
+void EventEngine::insert_into_cell(int i, int cell) {
+  cell_[i] = cell;
+  previous_[i] = -1;
+  next_[i] = head_[cell];
+  if (next_[i] >= 0) previous_[next_[i]] = i;
+  head_[cell] = i;
 }
 
-void EventEngine::remove_from_column(int i) {
-  auto& m = members_[column_[i]];
-  const int last = m.back();
-  m[slot_[i]] = last;
-  slot_[last] = slot_[i];
-  m.pop_back();
+void EventEngine::remove_from_cell(int i) {
+  if (previous_[i] >= 0)
+    next_[previous_[i]] = next_[i];
+  else
+    head_[cell_[i]] = next_[i];
+  if (next_[i] >= 0) previous_[next_[i]] = previous_[i];
 }
 
 void EventEngine::bring_to(int i, double t) {
@@ -95,15 +107,19 @@ void EventEngine::bring_to(int i, double t) {
   t_[i] = t;
 }
 
-// Next crossing of a column boundary from the particle's stored state (flights are straight lines
-// in x and y): its time and direction. A function of the stored state only, so that the direction
-// found when the crossing is processed is the one that was scheduled.
+// Next crossing of a cell boundary from the particle's stored state: its time and direction.
+// Column sides: flights are straight lines in x and y. Layer ceiling (k + 1) h, rising: the smaller
+// root of ½gτ² − v_z τ + D = 0, τ = 2D/(v_z + √(v_z² − 2gD)) (none if the apex stays below);
+// layer floor k h: the positive root of D + v_z τ − ½gτ² = 0 (fall_time in prediction.cpp). A
+// function of the stored state only, so that the direction found when the crossing is processed is
+// the one that was scheduled; a state a round-off beyond the boundary it is moving to crosses at once.
 namespace {
 struct NextCrossing {
   double time = kNever;
   int direction = 0;
 };
-NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int cy, double width) {
+NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int cy, int layer, int layers,
+                           double width, double height, double g) {
   NextCrossing c;
   auto consider = [&](double position, double velocity, int cell, int plus, int minus) {
     if (velocity > 0) {
@@ -116,6 +132,26 @@ NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int c
   };
   consider(x.x, v.x, cx, 0, 1);
   consider(x.y, v.y, cy, 2, 3);
+  if (layer + 1 < layers && v.z > 0.0) {
+    const double D = std::max(0.0, (layer + 1) * height - x.z);
+    const double disc = v.z * v.z - 2.0 * g * D;
+    if (disc > 0.0) {
+      const double when = t + 2.0 * D / (v.z + std::sqrt(disc));
+      if (when < c.time) c = {when, 4};
+    }
+  }
+  if (layer > 0) {
+    const double D = std::max(0.0, x.z - layer * height);
+    const double sq = std::sqrt(v.z * v.z + 2.0 * g * D);
+    double tau;
+    if (v.z > 0.0)
+      tau = g > 0.0 ? (v.z + sq) / g : kNever;
+    else if (D == 0.0)
+      tau = v.z < 0.0 || g > 0.0 ? 0.0 : kNever;
+    else
+      tau = 2.0 * D / (sq - v.z);  // v_z = g = 0: 2D/0 = kNever
+    if (t + tau < c.time) c = {t + tau, 5};
+  }
   return c;
 }
 }  // namespace
@@ -123,10 +159,10 @@ NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int c
 // ---------------------------------------------------------------------------------------------
 // Prediction
 
-void EventEngine::predict_pair_with(int i, int column, double shift_x, double shift_y, double now) {
+[[gnu::always_inline]] inline void EventEngine::predict_pair_with(int i, int cell, double shift_x, double shift_y, double now, const Vec3& ri,
+                                    const Vec3& vi) {
   const double g = scene_.gravity, d = scene_.law.diameter;
-  const Vec3 ri = event::position_at(x_[i], v_[i], t_[i], now, g), vi = event::velocity_at(v_[i], t_[i], now, g);
-  for (const int j : members_[column]) {
+  for (int j = head_[cell]; j >= 0; j = next_[j]) {
     if (j == i) continue;
     // Vertical separation first: relative motion is a straight line, so a pair more than d apart
     // in z and not approaching in z never touches (most of a tall column's members).
@@ -142,23 +178,26 @@ void EventEngine::predict_pair_with(int i, int column, double shift_x, double sh
 }
 
 void EventEngine::predict(int i, double now, int crossing) {
-  const int cx = column_[i] % columns_, cy = column_[i] / columns_;
-  const double L = scene_.base_length;
-  auto neighbour = [&](int dx, int dy) {
+  const int column = cell_[i] / layers_, layer = cell_[i] % layers_;
+  const int cx = column % columns_, cy = column / columns_;
+  const double L = scene_.base_length, g = scene_.gravity;
+  const Vec3 ri = event::position_at(x_[i], v_[i], t_[i], now, g), vi = event::velocity_at(v_[i], t_[i], now, g);
+  // Layers from..to (clipped) of the column at offset (dx, dy).
+  auto neighbour = [&](int dx, int dy, int from = -1, int to = 1) {
     int nx = cx + dx, ny = cy + dy;
     double sx = 0, sy = 0;  // image of the neighbour column's particles
     if (nx < 0) nx += columns_, sx = -L;
     if (nx >= columns_) nx -= columns_, sx = L;
     if (ny < 0) ny += columns_, sy = -L;
     if (ny >= columns_) ny -= columns_, sy = L;
-    predict_pair_with(i, ny * columns_ + nx, sx, sy, now);
+    const int base = (ny * columns_ + nx) * layers_;
+    for (int l = std::max(0, layer + from); l <= std::min(layers_ - 1, layer + to); ++l)
+      if (head_[base + l] >= 0) predict_pair_with(i, base + l, sx, sy, now, ri, vi);
   };
   if (crossing < 0) {
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) neighbour(dx, dy);
-    const double g = scene_.gravity;
-    const double z = event::position_at(x_[i], v_[i], t_[i], now, g).z;
-    const double vz = event::velocity_at(v_[i], t_[i], now, g).z;
+    const double z = ri.z, vz = vi.z;
     // The bottom wall's prediction (~0.4 µs) is made when the particle falls into the wall's reach,
     // z < R + max z_w: most flights end in a pair collision before that.
     const double above = z - (radius_ + wall_.highest());
@@ -169,8 +208,12 @@ void EventEngine::predict(int i, double now, int crossing) {
       calendar_.schedule(event::predict_bottom_wall(z, vz, now, kNever, radius_, g, wall_).time, EventType::bottom_wall, i);
     }
     calendar_.schedule(event::predict_top_wall(z, vz, now, radius_, g, scene_.top_wall_height), EventType::top_wall, i);
+  } else if (crossing == kPlusZ || crossing == kMinusZ) {
+    // After a crossing only the plane of cells that entered the 3 × 3 × 3 neighbourhood is new.
+    const int l = crossing == kPlusZ ? 1 : -1;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) neighbour(dx, dy, l, l);
   } else {
-    // After a crossing only the row or column of columns that entered the 3 × 3 neighbourhood is new.
     for (int k = -1; k <= 1; ++k) {
       if (crossing == kPlusX) neighbour(1, k);
       if (crossing == kMinusX) neighbour(-1, k);
@@ -178,7 +221,8 @@ void EventEngine::predict(int i, double now, int crossing) {
       if (crossing == kMinusY) neighbour(k, -1);
     }
   }
-  calendar_.schedule(next_crossing(x_[i], v_[i], t_[i], cx, cy, column_width_).time, EventType::cell_crossing, i);
+  calendar_.schedule(next_crossing(x_[i], v_[i], t_[i], cx, cy, layer, layers_, column_width_, layer_height_, g).time,
+                     EventType::cell_crossing, i);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -266,8 +310,11 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
 }
 
 void EventEngine::cross(int i, double now) {
-  const int cx = column_[i] % columns_, cy = column_[i] / columns_;
-  const int direction = next_crossing(x_[i], v_[i], t_[i], cx, cy, column_width_).direction;
+  const int column = cell_[i] / layers_;
+  int layer = cell_[i] % layers_;
+  const int cx = column % columns_, cy = column / columns_;
+  const int direction =
+      next_crossing(x_[i], v_[i], t_[i], cx, cy, layer, layers_, column_width_, layer_height_, scene_.gravity).direction;
   bring_to(i, now);
   const double L = scene_.base_length;
   int nx = cx, ny = cy;
@@ -281,12 +328,14 @@ void EventEngine::cross(int i, double now) {
     case kPlusY:
       if (++ny == columns_) ny = 0, x_[i].y -= L;
       break;
-    default:
+    case kMinusY:
       if (--ny < 0) ny = columns_ - 1, x_[i].y += L;
       break;
+    case kPlusZ: ++layer; break;
+    default: --layer; break;
   }
-  remove_from_column(i);
-  insert_into_column(i, ny * columns_ + nx);
+  remove_from_cell(i);
+  insert_into_cell(i, (ny * columns_ + nx) * layers_ + layer);
   ++crossings_;
   predict(i, now, direction);
 }
@@ -341,8 +390,9 @@ const Particles& EventEngine::particles(const RunClock& clock) const {
   synchronized_.spin = w_;
   for (int i = 0; i < n_; ++i) {
     Vec3 r = event::position_at(x_[i], v_[i], t_[i], clock.time, g);
-    r.x -= L * std::floor(r.x / L);
-    r.y -= L * std::floor(r.y / L);
+    // r −= L⌊r/L⌋ without the division (a particle is in its column up to round-off, −L ≤ r < 2L).
+    if (r.x < 0.0) r.x += L; else if (r.x >= L) r.x -= L;
+    if (r.y < 0.0) r.y += L; else if (r.y >= L) r.y -= L;
     synchronized_.position[i] = r;
     synchronized_.velocity[i] = event::velocity_at(v_[i], t_[i], clock.time, g);
   }
@@ -430,16 +480,13 @@ void EventEngine::write_state(checkpoint_io::Writer& w) const {
   w.put_vector(w_);
   w.put_vector(t_);
   w.put_vector(last_collision_);
-  w.put_vector(column_);
-  w.put_vector(slot_);
-  w.put<std::uint64_t>(members_.size());
-  for (const auto& m : members_) w.put_vector(m);
+  w.put<std::uint64_t>(head_.size());
+  w.put_vector(cell_);
   w.put_vector(calendar_.counters());
   const std::vector<event::Event> events = calendar_.entries();
   w.put<std::uint64_t>(events.size());
   for (const auto& e : events) put_event(w, e);
   for (long c : {pair_collisions_, wall_collisions_, crossings_, tc_model_events_, events_}) w.put(c);
-  w.put(compact_above_);
 }
 
 void EventEngine::read_state(checkpoint_io::Reader& r) {
@@ -449,13 +496,10 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   r.get_vector(w_);
   r.get_vector(t_);
   r.get_vector(last_collision_);
-  r.get_vector(column_);
-  r.get_vector(slot_);
-  const auto n_columns = r.get<std::uint64_t>();
-  if (n_columns != static_cast<std::uint64_t>(columns_) * columns_)
-    throw std::runtime_error("checkpoint is inconsistent with its scene (columns)");
-  members_.resize(n_columns);
-  for (auto& m : members_) r.get_vector(m);
+  const auto n_cells = r.get<std::uint64_t>();
+  if (n_cells != static_cast<std::uint64_t>(columns_) * columns_ * layers_)
+    throw std::runtime_error("checkpoint is inconsistent with its scene (cells)");
+  r.get_vector(cell_);
   std::vector<std::uint64_t> counters;
   r.get_vector(counters);
   const auto n_events = r.get<std::uint64_t>();
@@ -463,23 +507,19 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   std::vector<event::Event> events(n_events);
   for (auto& e : events) e = get_event(r, n_);
   for (long* c : {&pair_collisions_, &wall_collisions_, &crossings_, &tc_model_events_, &events_}) r.get(*c);
-  r.get(compact_above_);
   const std::size_t n = static_cast<std::size_t>(n_);
-  std::size_t members = 0;
-  for (const auto& m : members_) {
-    members += m.size();
-    for (int i : m)
-      if (i < 0 || i >= n_) throw std::runtime_error("checkpoint is corrupt (column member)");
-  }
   if (n_ < 0 || n != static_cast<std::size_t>(scene_.particle_count()) || x_.size() != n || v_.size() != n ||
-      w_.size() != n || t_.size() != n || last_collision_.size() != n || column_.size() != n || slot_.size() != n ||
-      counters.size() != n || members != n)
+      w_.size() != n || t_.size() != n || last_collision_.size() != n || cell_.size() != n || counters.size() != n)
     throw std::runtime_error("checkpoint is inconsistent with its scene");
-  for (std::size_t i = 0; i < n; ++i)
-    if (column_[i] < 0 || static_cast<std::size_t>(column_[i]) >= members_.size() || slot_[i] < 0 ||
-        static_cast<std::size_t>(slot_[i]) >= members_[column_[i]].size() ||
-        members_[column_[i]][slot_[i]] != static_cast<std::int32_t>(i))
-      throw std::runtime_error("checkpoint is corrupt (columns)");
+  // The cells' lists are rebuilt (their order does not matter: the calendar orders the events).
+  head_.assign(n_cells, -1);
+  next_.assign(n, -1);
+  previous_.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cell_[i] < 0 || static_cast<std::uint64_t>(cell_[i]) >= n_cells)
+      throw std::runtime_error("checkpoint is corrupt (cells)");
+    insert_into_cell(static_cast<int>(i), cell_[i]);
+  }
   calendar_.restore(std::move(events), std::move(counters));
 }
 

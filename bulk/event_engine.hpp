@@ -6,9 +6,11 @@
 // soft DEM spends almost all of its steps on free flight.
 //
 // Events: pair collisions (relative motion is linear: gravity cancels), collisions with the
-// vibrating bottom wall and the top wall (bulk/event/prediction.hpp), and crossings of the x–y
-// columns that hold the particles (a column is ≥ d wide, so a particle's collision partners are in
-// its own and the 8 neighbouring columns; crossings are linear in time). Every event predicted for
+// vibrating bottom wall and the top wall (bulk/event/prediction.hpp), and crossings of the cells
+// that hold the particles: x–y columns ≥ d wide cut into layers ≥ d high up to a height that holds
+// the bed (the lowest layer open below, the highest open above), so a particle's collision partners
+// are in its own and the 26 neighbouring cells. Crossings of a column side are linear in time, of a
+// layer floor or ceiling a root of the parabola z(t) (gravity). Every event predicted for
 // a particle is on a calendar (bulk/event/calendar.hpp) stamped with the particle's event counter;
 // a collision bumps the counters of its particles, which makes all their other events stale.
 // Free flight is lazy: a particle's state is brought forward only when it takes part in an event.
@@ -55,18 +57,18 @@ class EventEngine final : public Engine {
   const collision::CollisionMap& map() const { return map_; }
 
  private:
-  enum Crossing : std::int32_t { kPlusX = 0, kMinusX = 1, kPlusY = 2, kMinusY = 3 };
+  enum Crossing : std::int32_t { kPlusX = 0, kMinusX = 1, kPlusY = 2, kMinusY = 3, kPlusZ = 4, kMinusZ = 5 };
 
   void start(const Particles& initial);
   void bring_to(int i, double t);
-  int column_of(double x, double y) const;
-  void insert_into_column(int i, int column);
-  void remove_from_column(int i);
-  // Schedules the events of particle i from time `now`: pairs with the particles of its 3 × 3
-  // columns, the walls and the next crossing; after a crossing (`crossing` = its direction) only
-  // pairs with the row of columns that entered the neighbourhood, and the next crossing.
+  int cell_of(double x, double y, double z) const;
+  void insert_into_cell(int i, int cell);
+  void remove_from_cell(int i);
+  // Schedules the events of particle i from time `now`: pairs with the particles of its 3 × 3 × 3
+  // cells, the walls and the next crossing; after a crossing (`crossing` = its direction) only
+  // pairs with the plane of cells that entered the neighbourhood, and the next crossing.
   void predict(int i, double now, int crossing = -1);
-  void predict_pair_with(int i, int column, double shift_x, double shift_y, double now);
+  void predict_pair_with(int i, int cell, double shift_x, double shift_y, double now, const Vec3& ri, const Vec3& vi);
   void collide_pair(int i, int j, double now, bool sampling, ContactLog& log);
   void collide_wall(int i, int wall, double now, bool sampling, ContactLog& log);
   void cross(int i, double now);
@@ -80,16 +82,19 @@ class EventEngine final : public Engine {
   double radius_ = 0.5, tc_pair_ = 0.0, tc_wall_ = 0.0;
   int columns_ = 0;          // per side
   double column_width_ = 0;  // L / columns_ ≥ d
+  int layers_ = 1;           // per column; layer k holds k h ≤ z < (k + 1) h (the first and last open-ended)
+  double layer_height_ = 0;  // h ≥ d
 
-  // Per particle: the state at its own time t_ (lazy free flight), spin, column, last collision.
+  // Per particle: the state at its own time t_ (lazy free flight), spin, cell, last collision.
   int n_ = 0;
   std::vector<Vec3> x_, v_, w_;
   std::vector<double> t_;
   std::vector<double> last_collision_;
-  std::vector<std::int32_t> column_, slot_;
-  std::vector<std::vector<std::int32_t>> members_;  // particles of each column
+  std::vector<std::int32_t> cell_;
+  // The particles of each cell as a doubly linked list (most cells hold 0 or 1): head_ per cell,
+  // next_/previous_ per particle, −1 at the ends. Their order does not matter (calendar order).
+  std::vector<std::int32_t> head_, next_, previous_;
   event::EventCalendar calendar_;
-  std::uint64_t compact_above_ = 0;  // unused since the calendar drops stale events itself; kept in the checkpoint layout
 
   long pair_collisions_ = 0, wall_collisions_ = 0, crossings_ = 0, tc_model_events_ = 0;
   long events_ = 0;  // processed (not stale), in the whole run
