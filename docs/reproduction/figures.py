@@ -1,0 +1,414 @@
+#!/usr/bin/env python3
+"""Figures and tables of docs/paper.md from the sweeps of docs/reproduction/reproduce.sh.
+
+    python3 docs/reproduction/figures.py RUNS_DIR FIGURE_DIR PAPER_MD
+
+Reads RUNS_DIR/<sweep>/sweep.csv (one row per point: the varied keys, then summary.json's scalars),
+writes FIGURE_DIR/fig3.png, fig4.png, fig5.png, regimes.png and replaces, in PAPER_MD, the text
+between `<!-- table:NAME -->` and `<!-- /table:NAME -->` by the table NAME computed here. Every
+number of those tables is computed from the sweeps; nothing is typed in by hand.
+"""
+import csv
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+I_HAT = 0.4  # 4I/(m d^2) of a solid sphere
+MUS = [0.01, 0.03, 0.1, 0.3, 1, 3, 10]
+KAPPA_NAMES = {0.2857142857142857: "2/7", 0.67: "0.67", 0.75: "3/4", 0.95: "0.95"}
+COLORS = {0.2857142857142857: "tab:blue", 0.67: "tab:green", 0.75: "tab:red", 0.95: "tab:purple"}
+
+
+def value(text):
+    if text is None or text == "":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def read_sweep(runs, name):
+    path = os.path.join(runs, name, "sweep.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        lines = [line for line in f if not line.startswith("#")]
+    return [{k: value(v) for k, v in row.items()} for row in csv.DictReader(lines)]
+
+
+def get(row, key, default=None):
+    v = row.get(key)
+    return default if v is None else v
+
+
+def kappa_name(k):
+    return min(KAPPA_NAMES.items(), key=lambda kv: abs(kv[0] - k))[1]
+
+
+def kappa_color(k):
+    return min(COLORS.items(), key=lambda kv: abs(kv[0] - k))[1]
+
+
+def close(a, b):
+    return a is not None and b is not None and abs(a - b) <= 1e-9 * max(1.0, abs(b))
+
+
+def select(rows, **keys):
+    out = []
+    for r in rows or []:
+        if all(close(get(r, k.replace("__", ".")), v) for k, v in keys.items()):
+            out.append(r)
+    return out
+
+
+def weighted_mean(values, errors):
+    """Inverse-variance mean, its error and chi^2/dof of the values about it."""
+    pairs = [(v, e) for v, e in zip(values, errors) if v is not None and e is not None and e > 0]
+    if not pairs:
+        return None, None, None
+    w = [1 / e**2 for _, e in pairs]
+    m = sum(wi * v for wi, (v, _) in zip(w, pairs)) / sum(w)
+    chi2 = sum(((v - m) / e) ** 2 for v, e in pairs)
+    return m, 1 / math.sqrt(sum(w)), chi2 / max(1, len(pairs) - 1)
+
+
+def fmt(v, err=None, digits=3):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "—"
+    if err is None or not math.isfinite(err):
+        return f"{v:.{digits}g}"
+    return f"{v:.{digits}g} ± {err:.2g}"
+
+
+def u0_sq_over_to(row):
+    """U_0^2/T_o_fit and its error from T_o_fit_stderr."""
+    y, t, te = get(row, "U0_sq_over_T_o_fit"), get(row, "T_o_fit"), get(row, "T_o_fit_stderr")
+    if y is None or t is None or te is None or t <= 0:
+        return None, None
+    return y, y * te / t
+
+
+def dissipation(row, kind):
+    """The abscissae of the paper's Fig. 3: Nd^2 (1 - e_n^2) (smooth), + (1 - beta^2) (rough),
+    + I/(1+I) (1 - beta^2) (nearly smooth), beta = median beta of the binary pair contacts."""
+    nd2, en = get(row, "number_density"), get(row, "law.e_n", get(row, "e_n", 0.95))
+    if nd2 is None:
+        nd2 = 4.0
+    beta = get(row, "median_pair_beta", -1.0)
+    base = 1 - en * en
+    if kind == "smooth":
+        return nd2 * base
+    if kind == "rough":
+        return nd2 * (base + (1 - beta * beta))
+    return nd2 * (base + I_HAT / (1 + I_HAT) * (1 - beta * beta))
+
+
+def log_axes(ax, x=True, y=True):
+    """Log scales where the panel has data (an empty panel cannot be log-scaled)."""
+    def positive(values):
+        return any(v is not None and isinstance(v, (int, float)) and v > 0 and math.isfinite(v) for v in values)
+
+    if not any(positive(line.get_xdata()) and positive(line.get_ydata()) for line in ax.lines):
+        ax.text(0.5, 0.5, "no data (sweep not run)", ha="center", transform=ax.transAxes)
+        return
+    if x:
+        ax.set_xscale("log")
+    if y:
+        ax.set_yscale("log")
+
+
+def save(fig, path):
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+# ---------------------------------------------------------------------------------------------
+def fig3(runs, out, tables):
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    lines = ["| panel | abscissa | points | slope of U_0²/T_o over abscissa < 1 (eqs. 4–5: π/√2 = 2.221) | "
+             "U_0²/T_o over theory, range |", "|---|---|---|---|---|"]
+    for ax, (name, kind, label) in zip(axes, [
+            ("fig3_smooth", "smooth", "Nd²(1 − e_n²)"),
+            ("fig3_rough", "rough", "Nd²[(1 − e_n²) + (1 − β²)]"),
+            ("fig3_nearsmooth", "nearsmooth", "Nd²[(1 − e_n²) + Î/(1+Î)(1 − β²)]")]):
+        rows = read_sweep(runs, name)
+        if not rows:
+            ax.set_title(f"{name}: not run")
+            continue
+        xs, ys, es = [], [], []
+        for r in rows:
+            y, e = u0_sq_over_to(r)
+            if y is None:
+                continue
+            x = dissipation(r, kind)
+            xs.append(x)
+            ys.append(y)
+            es.append(e)
+            mu = get(r, "law.mu", 0.0)
+            ax.errorbar([x], [y], yerr=[e], fmt="o" if mu is None or mu < 1 else "s",
+                        color=kappa_color(get(r, "law.kappa", 0.2857142857142857)), ms=4, capsize=2)
+        top = max(xs) * 1.1 if xs else 1
+        ax.plot([0, top], [0, math.pi / math.sqrt(2) * top], "k--", label="theory πx/√2 (eqs. 4, 5)")
+        ax.set_xlabel(label)
+        ax.set_ylabel("U_0²/T_o (T_o from the barometric tail)")
+        ax.set_title(name)
+        ax.legend(fontsize=8)
+        small = [(x, y) for x, y in zip(xs, ys) if x < 1]
+        slope = sum(x * y for x, y in small) / sum(x * x for x, _ in small) if small else None
+        ratios = [y / (math.pi / math.sqrt(2) * x) for x, y in zip(xs, ys) if x > 0]
+        lines.append(f"| {name} | {label} | {len(xs)} | {fmt(slope)} | "
+                     f"{fmt(min(ratios)) if ratios else '—'} – {fmt(max(ratios)) if ratios else '—'} |")
+    fig.tight_layout()
+    save(fig, os.path.join(out, "fig3.png"))
+    tables["fig3"] = "\n".join(lines)
+
+
+def k_err(r):
+    return get(r, "K"), get(r, "K_stderr")
+
+
+def fig4(runs, out, tables):
+    fig, axes = plt.subplots(2, 2, figsize=(13, 10))
+    # (a) K against U_0^2 for three e_n and seven mu.
+    a = read_sweep(runs, "fig4a")
+    ax = axes[0][0]
+    lines = ["| μ | K over 5 U_0² × 3 e_n (weighted mean) | χ²/dof about it | K range |", "|---|---|---|---|"]
+    markers = {0.85: "v", 0.9: "s", 0.95: "o"}
+    cmap = plt.get_cmap("viridis")
+    for i, mu in enumerate(MUS):
+        rows = select(a, law__mu=mu)
+        for en, mk in markers.items():
+            sub = sorted(select(rows, law__e_n=en), key=lambda r: get(r, "U_0", 0))
+            ax.errorbar([get(r, "U_0") ** 2 for r in sub], [get(r, "K") for r in sub],
+                        yerr=[get(r, "K_stderr") for r in sub], fmt=mk + "-", color=cmap(i / 6), ms=4, capsize=2,
+                        label=f"μ = {mu}" if en == 0.95 else None)
+        ks = [get(r, "K") for r in rows]
+        m, e, chi = weighted_mean(ks, [get(r, "K_stderr") for r in rows])
+        if m is not None:
+            lines.append(f"| {mu} | {fmt(m, e)} | {fmt(chi, digits=2)} | {fmt(min(ks))} – {fmt(max(ks))} |")
+    ax.set_xlabel("U_0² [g d]")
+    ax.set_ylabel("K = KE_T/KE_R")
+    log_axes(ax, x=False)
+    ax.set_title("(a) K against U_0²; e_n = 0.85 ▽, 0.9 □, 0.95 ○ (κ = 2/7, Nd² = 4)")
+    ax.legend(fontsize=7, ncol=2)
+    tables["fig4a"] = "\n".join(lines)
+
+    # (b) K against mu for Nd^2 = 1 and 4, averaged over U_0^2.
+    b = read_sweep(runs, "fig4b")
+    ax = axes[0][1]
+    lines = ["| μ | K (Nd² = 1) | K (Nd² = 4) | difference / combined error |", "|---|---|---|---|"]
+    curves = {}
+    for nd2, mk in ((1.0, "o-"), (4.0, "s--")):
+        pts = []
+        for mu in MUS:
+            rows = select(b, law__mu=mu, number_density=nd2)
+            m, e, _ = weighted_mean([get(r, "K") for r in rows], [get(r, "K_stderr") for r in rows])
+            pts.append((mu, m, e))
+        curves[nd2] = pts
+        ok = [p for p in pts if p[1] is not None]
+        ax.errorbar([p[0] for p in ok], [p[1] for p in ok], yerr=[p[2] for p in ok], fmt=mk, capsize=2,
+                    label=f"Nd² = {nd2:g}")
+    for (mu, m1, e1), (_, m4, e4) in zip(curves[1.0], curves[4.0]):
+        d = (m1 - m4) / math.hypot(e1, e4) if None not in (m1, m4, e1, e4) else None
+        lines.append(f"| {mu} | {fmt(m1, e1)} | {fmt(m4, e4)} | {fmt(d, digits=2)} |")
+    log_axes(ax, y=False)
+    ax.set_xlabel("μ")
+    ax.set_ylabel("K (mean over U_0²)")
+    ax.set_title("(b) K against μ for Nd² = 1, 4 (κ = 2/7, e_n = 0.95)")
+    ax.legend()
+    tables["fig4b"] = "\n".join(lines)
+
+    # (c) K(t) from four K_o at mu = 0.01.
+    c = read_sweep(runs, "fig4c")
+    ax = axes[1][0]
+    lines = ["| K_o | " + " | ".join(f"t = {t:g}" for t in (1, 3, 6, 11, 21, 41, 81)) + " |",
+             "|---|" + "---|" * 7]
+    for ko in (0.1, 1, 10, 100):
+        sub = sorted(select(c, initial_energy_ratio=ko), key=lambda r: get(r, "stages.0.duration", 0))
+        ts = [get(r, "stages.0.duration", 0) + 1 for r in sub]
+        ax.errorbar(ts, [get(r, "K") for r in sub], yerr=[get(r, "K_stderr") for r in sub], fmt="o-", capsize=2,
+                    label=f"K_o = {ko:g}")
+        lines.append(f"| {ko:g} | " + " | ".join(fmt(get(r, "K"), get(r, "K_stderr")) for r in sub) + " |")
+    log_axes(ax)
+    ax.set_xlabel("t [√(d/g)] (middle of the 2-unit sampling window)")
+    ax.set_ylabel("K")
+    ax.set_title("(c) K(t) from four initial K_o (μ = 0.01, e_n = 0.95)")
+    ax.legend()
+    tables["fig4c"] = "\n".join(lines)
+
+    # (d) K against mu for four kappa, e_n = 0.95 and 1, four ways.
+    ax = axes[1][1]
+    sources = [("fig4d_reference", "-", "o", "exact map (dt → 0)"),
+               ("fig4d_paper_dt100", "--", "^", "verlet map, paper's t_c/100"),
+               ("fig4d_paper_dt10", ":", "v", "verlet map, paper's t_c/10")]
+    data = {name: read_sweep(runs, name) for name, *_ in sources}
+    soft = read_sweep(runs, "fig4d_soft")
+    header = "| κ | e_n | μ | exact map | verlet t_c/100 | verlet t_c/10 | soft DEM (paper's dt) |"
+    lines = [header, "|---|---|---|---|---|---|---|"]
+    for kappa in KAPPA_NAMES:
+        for en in (0.95, 1.0):
+            for name, ls, mk, label in sources:
+                rows = sorted(select(data[name], law__kappa=kappa, law__e_n=en), key=lambda r: get(r, "law.mu"))
+                if not rows:
+                    continue
+                ax.errorbar([get(r, "law.mu") for r in rows], [get(r, "K") for r in rows],
+                            yerr=[get(r, "K_stderr") for r in rows], fmt=mk + ls, color=kappa_color(kappa),
+                            alpha=1.0 if en == 0.95 else 0.5, ms=4, capsize=2,
+                            label=f"κ = {KAPPA_NAMES[kappa]}, {label}" if en == 0.95 else None)
+            srows = select(soft, law__kappa=kappa, law__e_n=en)
+            if srows:
+                ax.errorbar([get(r, "law.mu") for r in srows], [get(r, "K") for r in srows],
+                            yerr=[get(r, "K_stderr") for r in srows], fmt="*", color="k", ms=9, capsize=2,
+                            label="soft DEM, paper's dt" if (kappa, en) == (0.2857142857142857, 0.95) else None)
+            for mu in MUS:
+                cells = []
+                for name, *_ in sources:
+                    r = select(data[name], law__kappa=kappa, law__e_n=en, law__mu=mu)
+                    cells.append(fmt(*k_err(r[0])) if r else "—")
+                r = select(soft, law__kappa=kappa, law__e_n=en, law__mu=mu)
+                cells.append(fmt(*k_err(r[0])) if r else "")
+                lines.append(f"| {KAPPA_NAMES[kappa]} | {en:g} | {mu:g} | " + " | ".join(cells) + " |")
+    log_axes(ax)
+    ax.set_xlabel("μ")
+    ax.set_ylabel("K")
+    ax.set_title("(d) K against μ; e_n = 0.95 (solid colours), 1 (faded); Nd² = 4")
+    ax.legend(fontsize=6, ncol=2)
+    tables["fig4d"] = "\n".join(lines)
+    fig.tight_layout()
+    save(fig, os.path.join(out, "fig4.png"))
+
+
+def fig5(runs, out, tables):
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    keys = [("delta_E_tangential_q2", "(a) Q2 of ΔE_t = Î/(1+Î)(1 − β²)/4 |r̂ × G|² [m U_0²]"),
+            ("E_exch_q2", "(b) Q2 of E_exch = η₂|ω_ij · (r̂ × G)| [m U_0²]"),
+            ("theta_Q2_ratio_tangential", "(c) Θ = Q2(E_exch)/Q2(ΔE_t)")]
+    lines = ["| source | κ | μ | Q2(ΔE_t) | Q2(E_exch) | Θ = Q2(E_exch)/Q2(ΔE_t) | Q2(E_exch)/Q2(−ΔE) | "
+             "median per-contact E_exch/\\|ΔE\\| | binary pair contacts |", "|---|---|---|---|---|---|---|---|---|"]
+    for name, ls, label in (("fig4d_reference", "-", "exact map"), ("fig4d_paper_dt100", "--", "verlet t_c/100"),
+                            ("fig4d_soft", "*", "soft DEM")):
+        rows = read_sweep(runs, name)
+        for kappa in (0.2857142857142857, 0.75):
+            sub = sorted(select(rows, law__kappa=kappa, law__e_n=0.95), key=lambda r: get(r, "law.mu"))
+            if not sub:
+                continue
+            for ax, (key, title) in zip(axes, keys):
+                fmt_ = "*k" if ls == "*" else "o" + ls
+                ax.plot([get(r, "law.mu") for r in sub], [get(r, key) for r in sub], fmt_,
+                        color=None if ls == "*" else kappa_color(kappa), ms=8 if ls == "*" else 4,
+                        label=f"κ = {KAPPA_NAMES[kappa]}, {label}")
+                ax.set_title(title, fontsize=9)
+            for r in sub:
+                lines.append(f"| {label} | {KAPPA_NAMES[kappa]} | {get(r, 'law.mu'):g} | "
+                             f"{fmt(get(r, 'delta_E_tangential_q2'))} | {fmt(get(r, 'E_exch_q2'))} | "
+                             f"{fmt(get(r, 'theta_Q2_ratio_tangential'))} | {fmt(get(r, 'theta_Q2_ratio_total'))} | "
+                             f"{fmt(get(r, 'theta_q2'))} | {int(get(r, 'binary_pair_contacts_recorded', 0))} |")
+    for ax in axes:
+        log_axes(ax)
+        ax.set_xlabel("μ")
+    axes[2].axhline(1.0, color="grey", lw=0.8)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    save(fig, os.path.join(out, "fig5.png"))
+    tables["fig5"] = "\n".join(lines)
+
+
+def regimes(runs, out, tables):
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
+    rows = read_sweep(runs, "fig4d_reference")
+    soft = read_sweep(runs, "fig4d_soft")
+    lines = ["| source | κ | μ | β ≥ 0.9 (sticking) | 0 < β < 0.9 | β > 0 (paper's stick-slip) | β ≤ 0 (sliding) | "
+             "mech. sticking | mech. stick-slip | mech. gross sliding | β ≥ 0.99 / ≥ 0.8 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for ax, kappa in zip(axes, (0.2857142857142857, 0.75)):
+        sub = sorted(select(rows, law__kappa=kappa, law__e_n=0.95), key=lambda r: get(r, "law.mu"))
+        mu = [get(r, "law.mu") for r in sub]
+        for key, style, label in (("beta_sticking_fraction", "o-", "β ≥ 0.9"),
+                                  ("beta_positive_fraction", "s-", "β > 0 (paper's stick-slip)"),
+                                  ("sticking_fraction", "o--", "mechanical: sticking"),
+                                  ("stick_slip_fraction", "s--", "mechanical: stick-slip"),
+                                  ("gross_sliding_fraction", "v--", "mechanical: gross sliding")):
+            ax.plot(mu, [get(r, key) for r in sub], style, label=label)
+        log_axes(ax, y=False)
+        ax.set_xlabel("μ")
+        ax.set_ylabel("fraction of binary pair contacts")
+        ax.set_title(f"κ = {KAPPA_NAMES[kappa]}, e_n = 0.95 (exact map)")
+        ax.legend(fontsize=7)
+    for label, data in (("exact map", rows), ("soft DEM", soft)):
+        for kappa in (0.2857142857142857, 0.75):
+            for r in sorted(select(data, law__kappa=kappa, law__e_n=0.95), key=lambda r: get(r, "law.mu")):
+                by = get(r, "beta_sticking_fraction_by_threshold")  # an object: not in sweep.csv
+                lines.append(f"| {label} | {KAPPA_NAMES[kappa]} | {get(r, 'law.mu'):g} | "
+                             + " | ".join(fmt(get(r, k)) for k in ("beta_sticking_fraction", "beta_stick_slip_fraction",
+                                                                    "beta_positive_fraction", "beta_sliding_fraction",
+                                                                    "sticking_fraction", "stick_slip_fraction",
+                                                                    "gross_sliding_fraction"))
+                             + f" | {by if by is not None else 'summary.json'} |")
+    fig.tight_layout()
+    save(fig, os.path.join(out, "regimes.png"))
+    tables["regimes"] = "\n".join(lines)
+
+
+def text_numbers(runs, tables):
+    """The K = KE_T/KE_R and T_o/T_R,o values quoted in the paper's text, from the Fig. 4d sweeps."""
+    lines = ["| quantity | source | value |", "|---|---|---|"]
+    for name, label in (("fig4d_reference", "exact map"), ("fig4d_paper_dt100", "verlet t_c/100"),
+                        ("fig4d_soft", "soft DEM")):
+        rows = read_sweep(runs, name)
+        for kappa, mu in ((0.67, 10), (0.95, 10), (0.2857142857142857, 10), (0.75, 10)):
+            r = select(rows, law__kappa=kappa, law__e_n=0.95, law__mu=mu)
+            if r:
+                lines.append(f"| K, κ = {KAPPA_NAMES[kappa]}, μ = {mu}, e_n = 0.95 | {label} | {fmt(*k_err(r[0]))} |")
+        for kappa, mu in ((0.2857142857142857, 0.01), (0.2857142857142857, 10), (0.75, 10)):
+            r = select(rows, law__kappa=kappa, law__e_n=0.95, law__mu=mu)
+            if r and get(r[0], "T_Ro_over_T_o"):
+                lines.append(f"| T_o/T_R,o, κ = {KAPPA_NAMES[kappa]}, μ = {mu} | {label} | "
+                             f"{fmt(1 / get(r[0], 'T_Ro_over_T_o'))} |")
+    wall = os.path.join(runs, "fig4d_wall_seconds")
+    if os.path.exists(wall):
+        lines.append(f"| wall time of the Fig. 4d sweeps (4 sweeps, 180 points) | this machine, 2 cores | "
+                     f"{open(wall).read().strip()} s |")
+    tables["text"] = "\n".join(lines)
+
+
+def fill(paper, tables):
+    with open(paper) as f:
+        text = f.read()
+    for name, table in tables.items():
+        pattern = re.compile(r"(<!-- table:%s -->\n).*?(<!-- /table:%s -->)" % (name, name), re.S)
+        text, n = pattern.subn(lambda m: m.group(1) + table + "\n" + m.group(2), text)
+        if n == 0:
+            print(f"figures.py: {paper} has no <!-- table:{name} --> marker", file=sys.stderr)
+    tmp = paper + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, paper)
+
+
+def main():
+    if len(sys.argv) != 4:
+        print(__doc__, file=sys.stderr)
+        return 2
+    runs, out, paper = sys.argv[1:]
+    os.makedirs(out, exist_ok=True)
+    tables = {}
+    fig3(runs, out, tables)
+    fig4(runs, out, tables)
+    fig5(runs, out, tables)
+    regimes(runs, out, tables)
+    text_numbers(runs, tables)
+    fill(paper, tables)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
