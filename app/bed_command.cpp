@@ -10,6 +10,7 @@
 
 #include "app/commands.hpp"
 #include "bulk/bed.hpp"
+#include "bulk/lammps.hpp"
 #include "bulk/output.hpp"
 #include "stickslip/version.hpp"
 
@@ -57,8 +58,6 @@ struct ProgressBar {
 
 }  // namespace
 
-namespace {
-
 // The command line with the repository's absolute prefix removed, so that committed outputs do
 // not record the machine's paths (bench/bed/... instead of /home/.../bench/bed/...).
 std::string relative_to_repository(std::string command) {
@@ -67,6 +66,8 @@ std::string relative_to_repository(std::string command) {
     command.erase(at, root.size());
   return command;
 }
+
+namespace {
 
 void require_path(const char* option, const std::optional<std::string>& value) {
   if (value && value->empty()) throw contact::ParameterError(option, "\"\"", "a non-empty path");
@@ -119,7 +120,18 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   const std::string out = o.out_dir ? *o.out_dir : (o.restart_dir ? *o.restart_dir : "bed_out");
   RunInfo info{{relative_to_repository(inv.command_line), inv.version}, 0.0, restarted};
   if (o.export_lammps) {
-    export_lammps(*o.export_lammps, bed, info);
+    LammpsExportOptions lo;
+    if (o.lammps_contact_window) {
+      if (!(std::isfinite(*o.lammps_contact_window) && *o.lammps_contact_window >= 0))
+        throw contact::ParameterError("--lammps-contact-window", *o.lammps_contact_window, ">= 0 (simulated time)");
+      lo.contact_window = *o.lammps_contact_window;
+    }
+    if (o.lammps_dump_limit_gb) {
+      if (!(std::isfinite(*o.lammps_dump_limit_gb) && *o.lammps_dump_limit_gb > 0))
+        throw contact::ParameterError("--lammps-dump-limit", *o.lammps_dump_limit_gb, "> 0 (GB)");
+      lo.dump_limit_bytes = *o.lammps_dump_limit_gb * 1e9;
+    }
+    export_lammps(*o.export_lammps, bed, info, lo);
     std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps->c_str(), o.export_lammps->c_str());
     return 0;
   }
@@ -154,7 +166,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
                  bed.clock().time, out.c_str());
     return 0;
   }
-  run_dir.finish(bed, info, !o.no_plots);
+  run_dir.finish(record_of(bed), info, !o.no_plots, &bed);
   const double rate = info.wall_seconds > 0 ? bed.work() / info.wall_seconds : 0.0;
   std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g %s/s)\n", out.c_str(),
                rate, std::string(bed.engine().work_unit()).c_str());

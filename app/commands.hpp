@@ -49,11 +49,28 @@ struct BedOptions {
   std::optional<std::string> restart_dir;    // --restart DIR
   std::optional<double> stop_at;             // --stop-at T: checkpoint and stop at simulated time T
   std::optional<std::string> export_lammps;  // --export-lammps FILE
+  std::optional<double> lammps_contact_window;  // --lammps-contact-window T (simulated time)
+  std::optional<double> lammps_dump_limit_gb;   // --lammps-dump-limit GB
   bool no_plots = false;
   bool quiet = false;
   bool force = false;                        // --force: replace an existing --out directory of another run
 };
 Subcommand add_bed(CLI::App& app);
 int run_bed(const Provenance& inv, const BedOptions& options);
+
+// `stickslip analyze --lammps`: a LAMMPS run of an exported deck read back into the outputs of
+// `stickslip bed` (analyze_command.cpp; bulk/lammps.hpp).
+struct AnalyzeOptions {
+  std::string lammps;                    // --lammps DECK_OR_DIR
+  std::optional<std::string> scene_file; // --scene (default: the deck's own)
+  std::string out_dir;                   // --out
+  bool no_plots = false;
+  bool force = false;
+};
+Subcommand add_analyze(CLI::App& app);
+int run_analyze(const Provenance& inv, const AnalyzeOptions& options);
+
+// The command line with the repository's absolute prefix removed (bed_command.cpp).
+std::string relative_to_repository(std::string command);
 
 }  // namespace stickslip::app

@@ -15,6 +15,19 @@ collision::BodyState rotate(const collision::BodyState& s, const Vec3& n, const 
 }
 }  // namespace
 
+ActiveContact begin_contact(int i, int j, const Vec3& normal, const collision::BodyState& pre, const Vec3& slip,
+                            double t_start) {
+  ActiveContact a;
+  a.rec.i = i;
+  a.rec.j = j;
+  a.rec.t_start = t_start;
+  a.rec.normal = normal;
+  a.rec.pre = pre;
+  const double s = norm(slip);
+  a.slip_direction = s > 0 ? slip / s : Vec3{};
+  return a;
+}
+
 void finish_contact(ActiveContact& a, const Scene& scene) {
   ContactRecord& rec = a.rec;
   const bool pair = rec.j >= 0;

@@ -48,6 +48,27 @@ struct ActiveContact {
   bool in_use = false;
 };
 
+// A contact at its first step: i, j, t_start, n̂ (frozen for the whole contact), the pre-collision
+// state and k̂ = slip/|slip| (zero when head-on). The soft DEM and the LAMMPS read-back
+// (bulk/lammps.hpp) open their contacts with it.
+ActiveContact begin_contact(int i, int j, const Vec3& normal, const collision::BodyState& pre, const Vec3& slip,
+                            double t_start);
+
+// One step of dt of a contact in progress: its phase (sliding or sticking), the end of the
+// repulsive part (first step with an attractive normal force, F_n < 0) and the first reversal of
+// the slip against k̂; `slip()` gives the current slip velocity (called only until it reverses).
+template <class SlipVelocity>
+inline void log_contact_step(ActiveContact& a, double dt, bool sliding, double normal_force, SlipVelocity&& slip) {
+  ++a.steps;
+  const double t1 = static_cast<double>(a.steps) * dt;
+  collision::log_phase(a.phases, t1 - dt, t1, sliding);
+  if (normal_force < 0.0 && a.repulsive_end == 0.0) a.repulsive_end = t1 - dt;
+  if (!a.slip_reversed && dot(slip(), a.slip_direction) < 0.0) {
+    a.slip_reversed = true;
+    a.slip_reversal_time = t1;
+  }
+}
+
 // Fills the outcome fields of `a.rec` (e_n, β, regime, ΔE, E_exch, Θ) from its pre/post states.
 void finish_contact(ActiveContact& a, const Scene& scene);
 

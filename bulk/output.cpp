@@ -26,16 +26,16 @@ using nlohmann::json;
 
 namespace {
 
-std::string metadata(const Bed& bed, const RunInfo& info) {
-  const Scene& s = bed.scene();
+std::string metadata(const RunRecord& run, const RunInfo& info) {
+  const Scene& s = run.scene;
   std::ostringstream o;
   o.precision(10);
   o << "# code_version: " << info.provenance.version << '\n'
     << "# command: " << info.provenance.command_line << '\n'
-    << "# engine: " << bed.engine().name() << ", integrator: " << bed.engine().integrator() << '\n'
+    << "# engine: " << run.engine.name << ", integrator: " << run.engine.integrator << '\n'
     << "# t_c: " << s.contact_time() << " (" << contact::to_string(s.tc_contact) << " contact, "
     << contact::to_string(s.law.end_rule) << " end rule)\n"
-    << "# dt: " << bed.engine().time_step_text() << '\n'
+    << "# dt: " << run.engine.time_step_text << '\n'
     << "# N: " << s.particle_count() << '\n'
     << "# U_0: " << s.base_velocity() << " (2 pi A f)\n"
     << (s.base_velocity() > 0 ? "" : "# velocity unit U = sqrt(g d) = 1 in place of U_0 (the wall is still)\n")
@@ -49,13 +49,23 @@ json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace
 
-void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) {
+EngineDescription describe(const Engine& e) {
+  return {std::string(e.name()), e.integrator(), e.time_step_text(), e.map_integrator(contact::ContactKind::pair),
+          e.map_integrator(contact::ContactKind::wall),
+          [&e](nlohmann::json& summary, double wall_seconds) { e.summarize(summary, wall_seconds); }};
+}
+
+RunRecord record_of(const Bed& bed) {
+  return {bed.scene(), bed.sampler(), bed.contact_log(), bed.clock().time, bed.clock().total_steps, describe(bed.engine())};
+}
+
+void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& info) {
   fs::create_directories(dir);
-  const Scene& s = bed.scene();
-  const double median_beta = bed.median_pair_beta();
-  const BedStatistics st = analyse(bed.sampler(), s, s.sample_interval, median_beta);
-  const ContactStatistics cs = contact_statistics(bed.contact_records(), bed.contacts_ended());
-  const std::string meta = metadata(bed, info);
+  const Scene& s = run.scene;
+  const double median_beta = run.log.median_pair_beta();
+  const BedStatistics st = analyse(run.sampler, s, s.sample_interval, median_beta);
+  const ContactStatistics cs = contact_statistics(run.log.records, run.log.ended);
+  const std::string meta = metadata(run, info);
 
   // profiles.csv
   std::ostringstream p;
@@ -112,13 +122,13 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
     std::FILE* f = open_memstream(&buf, &len);
     std::fprintf(f, "%s", meta.c_str());
     std::fprintf(f, "# contacts ended in sampling stages: %ld, recorded here: %zu (max_contact_records)\n",
-                 bed.contacts_ended(), bed.contact_records().size());
+                 run.log.ended, run.log.records.size());
     std::fprintf(f, "# pre = velocities and spins at the contact's first step, post = after its last step; wall "
                     "contacts relative to the wall; j = -1 bottom wall, -2 top wall\n");
     std::fprintf(f, "# n = contact normal at the first step (i to j, particle to wall); beta, e_n, Delta E, E_exch, "
                     "Theta as collision::measure_outcome (eqs. 1-3) in the frame (n, slip direction); energies in m U_0^2\n");
     std::fprintf(f, "%s\n", contact_csv_header());
-    for (const auto& r : bed.contact_records()) write_contact_row(f, r);
+    for (const auto& r : run.log.records) write_contact_row(f, r);
     std::fclose(f);
     contacts_text.assign(buf, len);
     std::free(buf);
@@ -163,13 +173,13 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   j["N"] = s.particle_count();
   j["U_0"] = u0;
   j["t_c"] = s.contact_time();
-  j["simulated_time"] = bed.clock().time;
-  j["steps"] = bed.clock().total_steps;
+  j["simulated_time"] = run.time;
+  j["steps"] = run.steps;
   j["wall_seconds"] = info.wall_seconds;
-  bed.engine().summarize(j, info.wall_seconds);
+  if (run.engine.summarize) run.engine.summarize(j, info.wall_seconds);
   j["restarted"] = info.restarted;
-  j["engine"] = bed.engine().name();
-  j["integrator"] = bed.engine().integrator();
+  j["engine"] = run.engine.name;
+  j["integrator"] = run.engine.integrator;
   json dts = json::array();
   for (const auto& stg : s.stages)
     dts.push_back({{"stage", stg.name}, {"dt", s.dt(stg)}, {"steps_per_tc", stg.steps_per_tc}, {"duration", stg.duration},
@@ -199,8 +209,8 @@ void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info) 
   // plot of the bed's β against it (and BedValidation.BinaryPairBetaMatchesTheImpactSolver).
   std::ostringstream bt;
   {
-    const collision::IntegratorSettings pair_is = bed.engine().map_integrator(contact::ContactKind::pair);
-    const collision::IntegratorSettings wall_is = bed.engine().map_integrator(contact::ContactKind::wall);
+    const collision::IntegratorSettings pair_is = run.engine.pair_map;
+    const collision::IntegratorSettings wall_is = run.engine.wall_map;
     const bool verlet = pair_is.integrator == collision::Integrator::verlet;
     const int phases = verlet ? 16 : 1;
     bt << meta << "# impact solver: " << collision::to_string(pair_is.integrator);
@@ -285,11 +295,11 @@ void RunDirectory::checkpoint(const Bed& bed) const {
   }
 }
 
-void RunDirectory::finish(const Bed& bed, const RunInfo& info, bool plots) const {
+void RunDirectory::finish(const RunRecord& run, const RunInfo& info, bool plots, const Bed* checkpoint_of) const {
   const fs::path staged = files::make_staging_directory(dir_);
   try {
-    write_checkpoint(staged.string(), bed);
-    write_outputs(staged.string(), bed, info);
+    if (checkpoint_of) write_checkpoint(staged.string(), *checkpoint_of);
+    write_outputs(staged.string(), run, info);
     if (plots && !write_plots(staged.string())) {
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(staged))

@@ -3,7 +3,10 @@
 // code version, the command, the integrator and dt. A run's directory is replaced whole
 // (RunDirectory): all its files are written into a temporary sibling and put in place together,
 // so a killed or failed run leaves the previous complete directory, never a mix.
+#include <functional>
 #include <string>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "common/atomic_file.hpp"
 
@@ -21,9 +24,30 @@ struct RunInfo {
 using files::read_file;
 using files::write_file_atomic;
 
+// What the outputs say of the dynamics that made the run (every file's header, summary.json,
+// beta_table.csv's impact solver).
+struct EngineDescription {
+  std::string name, integrator, time_step_text;
+  collision::IntegratorSettings pair_map, wall_map;  // Engine::map_integrator of each contact kind
+  std::function<void(nlohmann::json&, double)> summarize;  // engine-specific keys (may be empty)
+};
+EngineDescription describe(const Engine& engine);
+
+// Everything the outputs are made of, whichever source made the run: a Bed (soft DEM, event
+// engine) or LAMMPS dumps read back (bulk/lammps.hpp). Refers to its parts; they must outlive it.
+struct RunRecord {
+  const Scene& scene;
+  const Sampler& sampler;
+  const ContactLog& log;
+  double time = 0.0;  // simulated time at the end
+  long steps = 0;     // time steps (quanta) of the whole run
+  EngineDescription engine;
+};
+RunRecord record_of(const Bed& bed);  // refers into `bed`
+
 // summary.json, profiles.csv, contacts.csv, beta_table.csv in `dir` (created if missing; the
 // staging directory of RunDirectory::finish).
-void write_outputs(const std::string& dir, const Bed& bed, const RunInfo& info);
+void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& info);
 
 // The profile plots (PNG) through bulk/plot_profiles.py; returns false with a warning on stderr
 // when python3 with matplotlib is not available.
@@ -49,18 +73,15 @@ class RunDirectory {
   const std::string& path() const { return dir_; }
   // DIR becomes a directory holding only checkpoint.bin of `bed`.
   void checkpoint(const Bed& bed) const;
-  // DIR becomes the finished run: checkpoint.bin, summary.json, profiles.csv, contacts.csv,
-  // beta_table.csv and, with `plots`, the PNG plots (a failing plot leaves none of the PNGs and
-  // does not fail the run).
-  void finish(const Bed& bed, const RunInfo& info, bool plots) const;
+  // DIR becomes the finished run: checkpoint.bin (of `checkpoint_of`, when given), summary.json,
+  // profiles.csv, contacts.csv, beta_table.csv and, with `plots`, the PNG plots (a failing plot
+  // leaves none of the PNGs and does not fail the run).
+  void finish(const RunRecord& run, const RunInfo& info, bool plots, const Bed* checkpoint_of) const;
 
  private:
   std::string dir_;
   files::FileLock lock_;
 };
 
-// The LAMMPS input deck of the scene (pair gran/hooke/history, fix wall/gran hooke/history with
-// wiggle, fix nve/sphere) and its data file `path + ".data"` with the bed's initial state.
-void export_lammps(const std::string& path, const Bed& bed, const RunInfo& info);
 
 }  // namespace stickslip::bulk

@@ -129,15 +129,8 @@ int SoftEngine::open_contact(int i, int j, const Vec3& normal, const collision::
     active_.emplace_back();
   }
   ActiveContact& a = active_[id];
-  a = ActiveContact{};
+  a = begin_contact(i, j, normal, pre, slip, t_start);
   a.in_use = true;
-  a.rec.i = i;
-  a.rec.j = j;
-  a.rec.t_start = t_start;
-  a.rec.normal = normal;
-  a.rec.pre = pre;
-  const double s = norm(slip);
-  a.slip_direction = s > 0 ? slip / s : Vec3{};
   active_list_.push_back(id);
   opened_.push_back(id);  // checked for overlaps at the end of the step (mark_overlapping_contacts)
   return id;
@@ -302,15 +295,8 @@ void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
                       const contact::ContactForce& cf) {
     if constexpr (Sampling) {
       if (record < 0) return;
-      ActiveContact& a = active_[record];
-      ++a.steps;
-      const double t1 = a.steps * dt;
-      collision::log_phase(a.phases, t1 - dt, t1, cf.sliding);
-      if (cf.normal_force < 0.0 && a.repulsive_end == 0.0) a.repulsive_end = t1 - dt;
-      if (!a.slip_reversed && dot(contact::contact_kinematics(c, s).slip_velocity, a.slip_direction) < 0.0) {
-        a.slip_reversed = true;
-        a.slip_reversal_time = t1;
-      }
+      log_contact_step(active_[record], dt, cf.sliding, cf.normal_force,
+                       [&] { return contact::contact_kinematics(c, s).slip_velocity; });
     }
   };
   auto separate = [&](std::uint8_t& touch, int& record, Vec3& history, int i, int j) {
