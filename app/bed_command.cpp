@@ -86,9 +86,17 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
     throw contact::ParameterError("--time", *o.time, "> 0 (the total simulated time of the stage plan)");
   if (o.stop_at && !(std::isfinite(*o.stop_at) && *o.stop_at > 0))
     throw contact::ParameterError("--stop-at", *o.stop_at, "> 0 (a simulated time)");
-  if (o.restart_dir && (o.scene_file || !o.settings.empty() || o.time))
+  // A restart continues the checkpoint's scene; only its engine may change (--set engine=...).
+  std::optional<EngineKind> switch_engine;
+  if (o.restart_dir && o.settings.size() == 1 && o.settings[0].rfind("engine=", 0) == 0) {
+    nlohmann::json j = to_json(default_scene());
+    apply_setting(j, o.settings[0]);
+    switch_engine = scene_from_json(j).engine;
+  }
+  if (o.restart_dir && (o.scene_file || (!o.settings.empty() && !switch_engine) || o.time))
     throw contact::ParameterError("--restart", *o.restart_dir,
-                                  "alone: a restart continues the checkpoint's scene (no --scene, --set or --time)");
+                                  "alone: a restart continues the checkpoint's scene (no --scene, --set or --time; "
+                                  "only --set engine=... at the end of a stage)");
   if (o.export_lammps) {
     for (const std::string& f : {*o.export_lammps, *o.export_lammps + ".data"})
       if (fs::is_directory(f)) throw contact::ParameterError("--export-lammps", *o.export_lammps,
@@ -100,6 +108,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   if (o.restart_dir) {
     bed = read_checkpoint(*o.restart_dir);
     restarted = true;
+    if (switch_engine) bed.continue_with(*switch_engine);
     if (bed.finished())
       throw contact::ParameterError("--restart", *o.restart_dir,
                                     "an unfinished run: this run already finished (its summary.json stands; "

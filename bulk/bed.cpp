@@ -40,6 +40,23 @@ Vec3 Bed::momentum() const {
   return p;
 }
 
+void Bed::continue_with(EngineKind kind) {
+  if (kind == scene_.engine) return;
+  const StageGrid g = engine_->grid(clock_.stage);
+  if (finished() || clock_.step_in_stage != g.quanta)
+    throw contact::ParameterError("--set engine", std::string(to_string(kind)),
+                                  "a change of engine at the end of a stage (stop the run with --stop-at at a "
+                                  "stage's end, then restart with --set engine=...)");
+  const Particles now = engine_->particles(clock_);
+  engine_->end_stage();
+  clock_.stage_start_time += static_cast<double>(g.quanta) * g.quantum;
+  clock_.time = clock_.stage_start_time;
+  clock_.step_in_stage = 0;
+  ++clock_.stage;
+  scene_.engine = kind;
+  engine_ = make_engine(scene_, &now);
+}
+
 void Bed::check_state() const { check_blow_up(scene_, engine_->particles(clock_), clock_); }
 
 void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock) {

@@ -54,6 +54,11 @@ class Bed {
   bool run(const std::function<void(const Bed&)>& on_checkpoint, const std::function<void(const Progress&)>& on_progress,
            double stop_at_time = 0.0);
 
+  // Continues the run with another engine from the current positions, velocities and spins
+  // (contact histories start afresh). Only at the end of a stage (the next starts on the new
+  // engine's grid); throws ParameterError naming --set engine otherwise.
+  void continue_with(EngineKind engine);
+
   // Checkpoint: the complete state, validated on load (magic, format version, size, checksum).
   std::string serialize() const;
   static Bed deserialize(const std::string& bytes);  // throws std::runtime_error if invalid

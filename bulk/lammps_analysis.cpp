@@ -141,8 +141,11 @@ bool DumpReader::next(DumpFrame& f) {
       p = end;
     }
     const double id = val[where[0]];
-    if (!(id >= 1 && id <= static_cast<double>(atoms_) && id == std::floor(id)))
-      fail("atom id " + std::to_string(id) + " outside 1.." + std::to_string(atoms_));
+    if (!(id >= 1 && id <= static_cast<double>(atoms_) && id == std::floor(id))) {
+      char t[40];
+      std::snprintf(t, sizeof t, "%.17g", id);
+      fail("atom id " + std::string(t) + " outside 1.." + std::to_string(atoms_));
+    }
     f.id[a] = static_cast<long>(id);
     f.x[a] = {val[where[1]], val[where[2]], val[where[3]]};
     f.v[a] = {val[where[4]], val[where[5]], val[where[6]]};

@@ -17,7 +17,7 @@ gtest_discover_tests(test_cvode_long DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long
 
 # bulk/ (issue 4): the vibrated bed.
 stickslip_test(test_bulk bulk/test_bed.cpp bulk/test_scene.cpp bulk/test_event_engine.cpp bulk/test_blow_up.cpp
-               bulk/test_sampler.cpp bulk/test_neighbor.cpp)
+               bulk/test_sampler.cpp bulk/test_neighbor.cpp bulk/test_lammps.cpp)
 target_link_libraries(test_bulk PRIVATE stickslip_bulk)
 target_compile_definitions(test_bulk PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # `stickslip bed` run through posix_spawn: exit codes, messages, files left behind.
