@@ -1,7 +1,13 @@
 // `stickslip bed` as a user runs it: exit codes, messages and the files left behind.
 #include <gtest/gtest.h>
 #include <sys/file.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
 
 #include <chrono>
 #include <fstream>
@@ -316,6 +322,93 @@ TEST(BedCliDefects, ExportLammpsToADirectoryIsRefusedAndWritesNothing) {
   EXPECT_TRUE(contains(r.err, "d is a directory")) << r.err;
   EXPECT_EQ(listing(w), std::vector<std::string>{"d"});
   EXPECT_TRUE(listing(w / "d").empty());
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
+
+namespace stickslip::bulk {
+namespace {
+
+// `lmp` on PATH, or empty.
+std::string find_lmp() {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string d; std::getline(dirs, d, ':');)
+    if (!d.empty() && ::access((fs::path(d) / "lmp").c_str(), X_OK) == 0) return (fs::path(d) / "lmp").string();
+  return "";
+}
+
+// Runs an argument vector in `cwd` (no shell); the exit code.
+int run_program(std::vector<std::string> args, const fs::path& cwd) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// The README's loop on a tiny scene: export -> lmp -> analyze, against `stickslip bed` on the
+// same scene from the same state. The stages differ in dt, so the deck re-phases its wall.
+TEST(LammpsLoop, ATinySceneRunByLammpsIsAnalysedLikeTheBed) {
+  const std::string lmp = find_lmp();
+  if (lmp.empty()) GTEST_SKIP() << "lmp (LAMMPS) is not on PATH: install Debian's lammps to run the export -> lmp -> analyze loop";
+  const fs::path w = fresh_test_dir();
+  const std::vector<std::string> scene = {
+      "--scene", kScene, "--set",
+      R"(stages=[{"name":"equilibrate","duration":5,"steps_per_tc":10,"sample":false},{"name":"sample","duration":5,"steps_per_tc":20,"sample":true}])"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = {"bed"};
+    a.insert(a.end(), scene.begin(), scene.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const auto exported = run_stickslip(with({"--export-lammps", "in.bed", "--lammps-contact-window", "5"}), w);
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  ASSERT_EQ(run_program({lmp, "-in", "in.bed", "-log", "lammps.log", "-screen", "none"}, w), 0)
+      << stickslip::testing::slurp(w / "lammps.log");
+  const auto analysed = run_stickslip({"analyze", "--lammps", ".", "--out", "lammps", "--no-plots"}, w);
+  ASSERT_EQ(analysed.exit_code, 0) << analysed.err;
+  ASSERT_EQ(run_stickslip(with({"--out", "bed", "--no-plots", "--quiet"}), w).exit_code, 0);
+  const auto a = nlohmann::json::parse(stickslip::testing::slurp(w / "lammps" / "summary.json"));
+  const auto b = nlohmann::json::parse(stickslip::testing::slurp(w / "bed" / "summary.json"));
+  EXPECT_EQ(a.at("engine"), "lammps");
+  // Every planned snapshot was read; LAMMPS dumps on multiples of sample_every counted from step 0,
+  // the bed from its stage's start, so a stage may hold one snapshot more or fewer.
+  EXPECT_LE(std::abs(a.at("samples").get<long>() - b.at("samples").get<long>()), 1);
+  EXPECT_EQ(a.at("scene"), b.at("scene"));
+  EXPECT_GT(a.at("binary_pair_contacts_recorded").get<long>(), 20);
+  EXPECT_EQ(a.at("lammps_contacts_without_states"), 0);
+  // Same dynamics, same initial state: K within its errors.
+  const double dK = a.at("K").get<double>() - b.at("K").get<double>();
+  EXPECT_LT(std::abs(dK), 4 * std::hypot(a.at("K_stderr").get<double>(), b.at("K_stderr").get<double>()));
+  for (const char* f : {"profiles.csv", "contacts.csv", "beta_table.csv", "summary.json"})
+    EXPECT_TRUE(fs::exists(w / "lammps" / f)) << f;
+  // A second analysis into the same directory is refused (nothing partial, nothing replaced).
+  EXPECT_EQ(run_stickslip({"analyze", "--lammps", ".", "--out", "lammps", "--no-plots"}, w).exit_code, 2);
+}
+
+// A deck whose dumps would pass the limit is refused by name before anything is written.
+TEST(LammpsLoop, AContactWindowOverTheDumpLimitIsRefusedByName) {
+  const fs::path w = fresh_test_dir();
+  const auto r = run_stickslip({"bed", "--scene", kScene, "--export-lammps", "in.bed", "--lammps-contact-window", "1",
+                                "--lammps-dump-limit", "0.0001"},
+                               w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--lammps-contact-window")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--lammps-dump-limit")) << r.err;
+  EXPECT_FALSE(fs::exists(w / "in.bed"));
+  EXPECT_FALSE(fs::exists(w / "in.bed.data"));
 }
 
 }  // namespace
