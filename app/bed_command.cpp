@@ -10,6 +10,7 @@
 
 #include "app/commands.hpp"
 #include "bulk/bed.hpp"
+#include "bulk/lammps.hpp"
 #include "bulk/output.hpp"
 #include "stickslip/version.hpp"
 
@@ -57,8 +58,6 @@ struct ProgressBar {
 
 }  // namespace
 
-namespace {
-
 // The command line with the repository's absolute prefix removed, so that committed outputs do
 // not record the machine's paths (bench/bed/... instead of /home/.../bench/bed/...).
 std::string relative_to_repository(std::string command) {
@@ -67,6 +66,8 @@ std::string relative_to_repository(std::string command) {
     command.erase(at, root.size());
   return command;
 }
+
+namespace {
 
 void require_path(const char* option, const std::optional<std::string>& value) {
   if (value && value->empty()) throw contact::ParameterError(option, "\"\"", "a non-empty path");
@@ -85,9 +86,17 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
     throw contact::ParameterError("--time", *o.time, "> 0 (the total simulated time of the stage plan)");
   if (o.stop_at && !(std::isfinite(*o.stop_at) && *o.stop_at > 0))
     throw contact::ParameterError("--stop-at", *o.stop_at, "> 0 (a simulated time)");
-  if (o.restart_dir && (o.scene_file || !o.settings.empty() || o.time))
+  // A restart continues the checkpoint's scene; only its engine may change (--set engine=...).
+  std::optional<EngineKind> switch_engine;
+  if (o.restart_dir && o.settings.size() == 1 && o.settings[0].rfind("engine=", 0) == 0) {
+    nlohmann::json j = to_json(default_scene());
+    apply_setting(j, o.settings[0]);
+    switch_engine = scene_from_json(j).engine;
+  }
+  if (o.restart_dir && (o.scene_file || (!o.settings.empty() && !switch_engine) || o.time))
     throw contact::ParameterError("--restart", *o.restart_dir,
-                                  "alone: a restart continues the checkpoint's scene (no --scene, --set or --time)");
+                                  "alone: a restart continues the checkpoint's scene (no --scene, --set or --time; "
+                                  "only --set engine=... at the end of a stage)");
   if (o.export_lammps) {
     for (const std::string& f : {*o.export_lammps, *o.export_lammps + ".data"})
       if (fs::is_directory(f)) throw contact::ParameterError("--export-lammps", *o.export_lammps,
@@ -99,6 +108,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   if (o.restart_dir) {
     bed = read_checkpoint(*o.restart_dir);
     restarted = true;
+    if (switch_engine) bed.continue_with(*switch_engine);
     if (bed.finished())
       throw contact::ParameterError("--restart", *o.restart_dir,
                                     "an unfinished run: this run already finished (its summary.json stands; "
@@ -119,7 +129,18 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   const std::string out = o.out_dir ? *o.out_dir : (o.restart_dir ? *o.restart_dir : "bed_out");
   RunInfo info{{relative_to_repository(inv.command_line), inv.version}, 0.0, restarted};
   if (o.export_lammps) {
-    export_lammps(*o.export_lammps, bed, info);
+    LammpsExportOptions lo;
+    if (o.lammps_contact_window) {
+      if (!(std::isfinite(*o.lammps_contact_window) && *o.lammps_contact_window >= 0))
+        throw contact::ParameterError("--lammps-contact-window", *o.lammps_contact_window, ">= 0 (simulated time)");
+      lo.contact_window = *o.lammps_contact_window;
+    }
+    if (o.lammps_dump_limit_gb) {
+      if (!(std::isfinite(*o.lammps_dump_limit_gb) && *o.lammps_dump_limit_gb > 0))
+        throw contact::ParameterError("--lammps-dump-limit", *o.lammps_dump_limit_gb, "> 0 (GB)");
+      lo.dump_limit_bytes = *o.lammps_dump_limit_gb * 1e9;
+    }
+    export_lammps(*o.export_lammps, bed, info, lo);
     std::fprintf(stderr, "stickslip bed: wrote %s and %s.data\n", o.export_lammps->c_str(), o.export_lammps->c_str());
     return 0;
   }
@@ -154,7 +175,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
                  bed.clock().time, out.c_str());
     return 0;
   }
-  run_dir.finish(bed, info, !o.no_plots);
+  run_dir.finish(record_of(bed), info, !o.no_plots, &bed);
   const double rate = info.wall_seconds > 0 ? bed.work() / info.wall_seconds : 0.0;
   std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g %s/s)\n", out.c_str(),
                rate, std::string(bed.engine().work_unit()).c_str());
