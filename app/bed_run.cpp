@@ -80,7 +80,7 @@ bool run_in_directory(bulk::Bed& bed, const bulk::RunDirectory& dir, bulk::RunIn
     dir.checkpoint(bed);
     return false;
   }
-  dir.finish(bed, info, plots);
+  dir.finish(bulk::record_of(bed), info, plots, &bed);
   return true;
 }
 
