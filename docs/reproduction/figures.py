@@ -9,6 +9,7 @@ between `<!-- table:NAME -->` and `<!-- /table:NAME -->` by the table NAME compu
 number of those tables is computed from the sweeps; nothing is typed in by hand.
 """
 import csv
+import json
 import math
 import os
 import re
@@ -40,7 +41,21 @@ def read_sweep(runs, name):
         return None
     with open(path) as f:
         lines = [line for line in f if not line.startswith("#")]
-    return [{k: value(v) for k, v in row.items()} for row in csv.DictReader(lines)]
+    rows = [{k: value(v) for k, v in row.items()} for row in csv.DictReader(lines)]
+    # sweep.csv holds the scalars of each point's summary.json; the objects (e.g.
+    # beta_sticking_fraction_by_threshold) are read from the point's own summary.json.
+    index = os.path.join(runs, name, "sweep.json")
+    if os.path.exists(index):
+        with open(index) as f:
+            points = json.load(f).get("points", [])
+        for row, point in zip(rows, points):
+            summary = os.path.join(runs, name, point["dir"], "summary.json")
+            if os.path.exists(summary):
+                with open(summary) as f:
+                    for k, v in json.load(f).items():
+                        if isinstance(v, dict) and k != "scene":
+                            row[k] = v
+    return rows
 
 
 def get(row, key, default=None):
@@ -346,13 +361,13 @@ def regimes(runs, out, tables):
     for label, data in (("exact map", rows), ("soft DEM", soft)):
         for kappa in (0.2857142857142857, 0.75):
             for r in sorted(select(data, law__kappa=kappa, law__e_n=0.95), key=lambda r: get(r, "law.mu")):
-                by = get(r, "beta_sticking_fraction_by_threshold")  # an object: not in sweep.csv
+                by = get(r, "beta_sticking_fraction_by_threshold") or {}
                 lines.append(f"| {label} | {KAPPA_NAMES[kappa]} | {get(r, 'law.mu'):g} | "
                              + " | ".join(fmt(get(r, k)) for k in ("beta_sticking_fraction", "beta_stick_slip_fraction",
                                                                     "beta_positive_fraction", "beta_sliding_fraction",
                                                                     "sticking_fraction", "stick_slip_fraction",
                                                                     "gross_sliding_fraction"))
-                             + f" | {by if by is not None else 'summary.json'} |")
+                             + f" | {fmt(by.get('0.99'))} / {fmt(by.get('0.8'))} |")
     fig.tight_layout()
     save(fig, os.path.join(out, "regimes.png"))
     tables["regimes"] = "\n".join(lines)
