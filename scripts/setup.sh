@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs the Debian packages stickslip builds against, if any are missing.
+# Installs the Debian packages stickslip builds against and runs with (OpenMPI, LAMMPS), if any are missing.
 # Idempotent: does nothing (and needs no network) when all are present.
 set -euo pipefail
 packages=(cmake g++ make git
           libsundials-dev libgsl-dev libbenchmark-dev libgtest-dev
           libcli11-dev nlohmann-json3-dev libomp-dev python3-matplotlib
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin
+          lammps)  # LAMMPS: the engine for beds beyond one machine (README "Engines: which one when")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
