@@ -58,6 +58,21 @@ struct BedOptions {
 Subcommand add_bed(CLI::App& app);
 int run_bed(const Provenance& inv, const BedOptions& options);
 
+// `stickslip analyze --lammps`: a LAMMPS run of an exported deck read back into the outputs of
+// `stickslip bed` (analyze_command.cpp; bulk/lammps.hpp).
+struct AnalyzeOptions {
+  std::string lammps;                    // --lammps DECK_OR_DIR
+  std::optional<std::string> scene_file; // --scene (default: the deck's own)
+  std::string out_dir;                   // --out
+  bool no_plots = false;
+  bool force = false;
+};
+Subcommand add_analyze(CLI::App& app);
+int run_analyze(const Provenance& inv, const AnalyzeOptions& options);
+
+// The command line with the repository's absolute prefix removed (bed_command.cpp).
+std::string relative_to_repository(std::string command);
+
 // `stickslip sweep`: the cartesian product of --vary lists over a scene, each point a `bed` run
 // (sweep_command.cpp; README "Sweeps").
 struct SweepOptions {
@@ -73,20 +88,5 @@ struct SweepOptions {
 };
 Subcommand add_sweep(CLI::App& app);
 int run_sweep(const Provenance& inv, const SweepOptions& options);
-
-// `stickslip analyze --lammps`: a LAMMPS run of an exported deck read back into the outputs of
-// `stickslip bed` (analyze_command.cpp; bulk/lammps.hpp).
-struct AnalyzeOptions {
-  std::string lammps;                    // --lammps DECK_OR_DIR
-  std::optional<std::string> scene_file; // --scene (default: the deck's own)
-  std::string out_dir;                   // --out
-  bool no_plots = false;
-  bool force = false;
-};
-Subcommand add_analyze(CLI::App& app);
-int run_analyze(const Provenance& inv, const AnalyzeOptions& options);
-
-// The command line with the repository's absolute prefix removed (bed_run.cpp).
-std::string relative_to_repository(std::string command);
 
 }  // namespace stickslip::app
