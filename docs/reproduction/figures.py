@@ -245,8 +245,8 @@ def fig4(runs, out, tables):
     # (c) K(t) from four K_o at mu = 0.01.
     c = read_sweep(runs, "fig4c")
     ax = axes[1][0]
-    lines = ["| K_o | " + " | ".join(f"t = {t:g}" for t in (1, 3, 6, 11, 21, 41, 81)) + " |",
-             "|---|" + "---|" * 7]
+    times = sorted({get(r, "stages.0.duration", 0) + 1 for r in c or []})
+    lines = ["| K_o | " + " | ".join(f"t = {t:g}" for t in times) + " |", "|---|" + "---|" * len(times)]
     for ko in (0.1, 1, 10, 100):
         sub = sorted(select(c, initial_energy_ratio=ko), key=lambda r: get(r, "stages.0.duration", 0))
         ts = [get(r, "stages.0.duration", 0) + 1 for r in sub]
@@ -395,6 +395,21 @@ def text_numbers(runs, tables):
     tables["text"] = "\n".join(lines)
 
 
+def steady(runs, tables):
+    """K, K_N and T_o_fit against the unsampled time before the 20-unit sample."""
+    lines = ["| sweep | scene | unsampled time | K | K_number_weighted | T_o_fit [g d] | U_0²/T_o_fit |",
+             "|---|---|---|---|---|---|---|"]
+    for name, scene in (("steady_dense", "default (Nd² = 4, e_n = 0.95)"), ("steady_dilute", "Nd² = 0.5, μ = 0.5"),
+                        ("steady_elastic", "e_n = 1")):
+        for r in read_sweep(runs, name) or []:
+            mu = get(r, "law.mu")
+            label = scene + (f", μ = {mu:g}" if mu is not None else "")
+            lines.append(f"| {name} | {label} | {get(r, 'stages.0.duration'):g} | {fmt(get(r, 'K'), get(r, 'K_stderr'))} | "
+                         f"{fmt(get(r, 'K_number_weighted'), get(r, 'K_number_weighted_stderr'))} | "
+                         f"{fmt(get(r, 'T_o_fit'), get(r, 'T_o_fit_stderr'))} | {fmt(get(r, 'U0_sq_over_T_o_fit'))} |")
+    tables["steady"] = "\n".join(lines)
+
+
 def fill(paper, tables):
     with open(paper) as f:
         text = f.read()
@@ -421,6 +436,7 @@ def main():
     fig5(runs, out, tables)
     regimes(runs, out, tables)
     text_numbers(runs, tables)
+    steady(runs, tables)
     fill(paper, tables)
     return 0
 
