@@ -54,6 +54,7 @@ EventEngine::EventEngine(const Scene& scene, const Particles* initial)
 }
 
 void EventEngine::start(const Particles& initial) {
+  ++state_version_;
   n_ = initial.size();
   x_ = initial.position;
   v_ = initial.velocity;
@@ -343,6 +344,7 @@ void EventEngine::cross(int i, double now) {
 void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) {
   const StageGrid g = grid(clock.stage);
   const double target = clock.stage_start_time + static_cast<double>(clock.step_in_stage + quanta) * g.quantum;
+  ++state_version_;
   for (;;) {
     const auto next = calendar_.peek();
     if (!next || next->time > target) break;
@@ -384,6 +386,9 @@ StageGrid EventEngine::grid(int stage) const {
 }
 
 const Particles& EventEngine::particles(const RunClock& clock) const {
+  if (synchronized_version_ == state_version_ && synchronized_time_ == clock.time) return synchronized_;
+  synchronized_version_ = state_version_;
+  synchronized_time_ = clock.time;
   const double g = scene_.gravity, L = scene_.base_length;
   synchronized_.position.resize(n_);
   synchronized_.velocity.resize(n_);
@@ -490,6 +495,7 @@ void EventEngine::write_state(checkpoint_io::Writer& w) const {
 }
 
 void EventEngine::read_state(checkpoint_io::Reader& r) {
+  ++state_version_;
   n_ = r.get<std::int32_t>();
   r.get_vector(x_);
   r.get_vector(v_);

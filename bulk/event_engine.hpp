@@ -101,6 +101,12 @@ class EventEngine final : public Engine {
   long events_this_process_ = 0, collisions_this_process_ = 0;
 
   mutable Particles synchronized_;  // the state at the clock's time, for samples and outputs
+  // synchronized_ holds the state of `synchronized_version_` at `synchronized_time_` (a chunk asks
+  // for it twice: the blow-up check and the sample). state_version_ changes with every change of
+  // the stored flights (advance, start, read_state).
+  long state_version_ = 0;
+  mutable long synchronized_version_ = -1;
+  mutable double synchronized_time_ = 0.0;
 };
 
 }  // namespace stickslip::bulk
