@@ -62,6 +62,7 @@ void EventEngine::start(const Particles& initial) {
   t_.assign(n_, 0.0);
   last_collision_.assign(n_, -std::numeric_limits<double>::infinity());
   cell_.assign(n_, 0);
+  crossing_direction_.assign(n_, 0);
   next_.assign(n_, -1);
   previous_.assign(n_, -1);
   head_.assign(static_cast<std::size_t>(columns_) * columns_ * layers_, -1);
@@ -222,8 +223,14 @@ void EventEngine::predict(int i, double now, int crossing) {
       if (crossing == kMinusY) neighbour(k, -1);
     }
   }
-  calendar_.schedule(next_crossing(x_[i], v_[i], t_[i], cx, cy, layer, layers_, column_width_, layer_height_, g).time,
-                     EventType::cell_crossing, i);
+  schedule_next_crossing(i, cx, cy, layer);
+}
+
+void EventEngine::schedule_next_crossing(int i, int cx, int cy, int layer) {
+  const NextCrossing c =
+      next_crossing(x_[i], v_[i], t_[i], cx, cy, layer, layers_, column_width_, layer_height_, scene_.gravity);
+  crossing_direction_[i] = static_cast<std::int8_t>(c.direction);
+  calendar_.schedule_crossing(c.time, i);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -314,8 +321,7 @@ void EventEngine::cross(int i, double now) {
   const int column = cell_[i] / layers_;
   int layer = cell_[i] % layers_;
   const int cx = column % columns_, cy = column / columns_;
-  const int direction =
-      next_crossing(x_[i], v_[i], t_[i], cx, cy, layer, layers_, column_width_, layer_height_, scene_.gravity).direction;
+  const int direction = crossing_direction_[i];
   bring_to(i, now);
   const double L = scene_.base_length;
   int nx = cx, ny = cy;
@@ -525,6 +531,14 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
     if (cell_[i] < 0 || static_cast<std::uint64_t>(cell_[i]) >= n_cells)
       throw std::runtime_error("checkpoint is corrupt (cells)");
     insert_into_cell(static_cast<int>(i), cell_[i]);
+  }
+  crossing_direction_.assign(n, 0);
+  for (int i = 0; i < n_; ++i) {
+    const int column = cell_[i] / layers_;
+    crossing_direction_[i] = static_cast<std::int8_t>(next_crossing(x_[i], v_[i], t_[i], column % columns_,
+                                                                    column / columns_, cell_[i] % layers_, layers_,
+                                                                    column_width_, layer_height_, scene_.gravity)
+                                                          .direction);
   }
   calendar_.restore(std::move(events), std::move(counters));
 }

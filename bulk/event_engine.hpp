@@ -68,6 +68,7 @@ class EventEngine final : public Engine {
   // cells, the walls and the next crossing; after a crossing (`crossing` = its direction) only
   // pairs with the plane of cells that entered the neighbourhood, and the next crossing.
   void predict(int i, double now, int crossing = -1);
+  void schedule_next_crossing(int i, int cx, int cy, int layer);
   void predict_pair_with(int i, int cell, double shift_x, double shift_y, double now, const Vec3& ri, const Vec3& vi);
   void collide_pair(int i, int j, double now, bool sampling, ContactLog& log);
   void collide_wall(int i, int wall, double now, bool sampling, ContactLog& log);
@@ -91,6 +92,9 @@ class EventEngine final : public Engine {
   std::vector<double> t_;
   std::vector<double> last_collision_;
   std::vector<std::int32_t> cell_;
+  // The direction (Crossing) of the scheduled next crossing: a function of the stored state, kept
+  // so that the crossing is not solved twice (recomputed by read_state).
+  std::vector<std::int8_t> crossing_direction_;
   // The particles of each cell as a doubly linked list (most cells hold 0 or 1): head_ per cell,
   // next_/previous_ per particle, −1 at the ends. Their order does not matter (calendar order).
   std::vector<std::int32_t> head_, next_, previous_;

@@ -22,6 +22,8 @@ void EventCalendar::clear() {
   leaves_ = 1;
   while (leaves_ < lists) leaves_ *= 2;
   lists_.assign(leaves_, {});
+  slot_.assign(leaves_, Event{kEmpty});
+  best_.assign(leaves_, -1);
   front_.assign(leaves_, -1);
   front_time_.assign(leaves_, kEmpty);
   is_dirty_.assign(leaves_, 0);
@@ -56,8 +58,25 @@ void EventCalendar::refresh_front(std::size_t list) {
   }
   size_ -= l.size() - kept;
   l.resize(kept);
-  front_[list] = best;
-  front_time_[list] = best < 0 ? kEmpty : l[best].time;
+  best_[list] = best;
+  Event& slot = slot_[list];
+  if (slot.time != kEmpty && is_stale(slot)) {
+    slot.time = kEmpty;
+    --size_;
+  }
+  settle_front(list);
+}
+
+void EventCalendar::settle_front(std::size_t list) {
+  const std::int32_t best = best_[list];
+  const Event& slot = slot_[list];
+  if (slot.time != kEmpty && (best < 0 || earlier(slot, lists_[list][best]))) {
+    front_[list] = kSlot;
+    front_time_[list] = slot.time;
+  } else {
+    front_[list] = best;
+    front_time_[list] = best < 0 ? kEmpty : lists_[list][best].time;
+  }
 }
 
 void EventCalendar::update_tree() {
@@ -88,19 +107,46 @@ bool EventCalendar::schedule(double time, EventType type, std::int32_t a, std::i
   l.push_back(e);
   ++size_;
   if (is_dirty_[owner] & kFrontStale) return true;  // the front is found again before the next peek
-  if (front_[owner] < 0 || earlier(e, l[front_[owner]])) {
-    front_[owner] = static_cast<std::int32_t>(l.size() - 1);
-    front_time_[owner] = time;
-    mark(owner);
+  if (best_[owner] < 0 || earlier(e, l[best_[owner]])) {
+    best_[owner] = static_cast<std::int32_t>(l.size() - 1);
+    if (front_[owner] == -1 || earlier(e, front_event(static_cast<std::int32_t>(owner)))) {
+      front_[owner] = best_[owner];
+      front_time_[owner] = time;
+      mark(owner);
+    }
   }
   return true;
+}
+
+bool EventCalendar::schedule_crossing(double time, std::int32_t particle) {
+  if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule_crossing: time is NaN");
+  if (particle < 0 || static_cast<std::size_t>(particle) >= counters_.size())
+    throw std::invalid_argument("EventCalendar::schedule_crossing: particle " + std::to_string(particle) +
+                                " out of range");
+  const std::size_t list = static_cast<std::size_t>(particle);
+  Event& slot = slot_[list];
+  const bool had = slot.time != kEmpty;
+  const bool finite = std::isfinite(time);
+  if (finite)
+    slot = Event{time, EventType::cell_crossing, particle, kNoParticle, counters_[list], 0};
+  else
+    slot.time = kEmpty;
+  size_ += static_cast<std::size_t>(finite) - static_cast<std::size_t>(had);
+  if (is_dirty_[list] & kFrontStale) return finite;  // the front is found again before the next peek
+  if (front_[list] == kSlot || (finite && (front_[list] == -1 || earlier(slot, front_event(static_cast<std::int32_t>(list)))))) {
+    settle_front(list);
+    mark(list);
+  }
+  return finite;
 }
 
 void EventCalendar::renew(std::int32_t particle) {
   invalidate(particle);
   const std::size_t list = static_cast<std::size_t>(particle);
-  size_ -= lists_[list].size();
+  size_ -= lists_[list].size() + (slot_[list].time != kEmpty ? 1 : 0);
   lists_[list].clear();
+  slot_[list].time = kEmpty;
+  best_[list] = -1;
   front_[list] = -1;
   front_time_[list] = kEmpty;
   is_dirty_[list] &= static_cast<std::uint8_t>(~kFrontStale);
@@ -116,8 +162,8 @@ std::optional<Event> EventCalendar::peek() {
   for (;;) {
     update_tree();
     const std::int32_t w = tree_[1];
-    if (front_[w] < 0) return std::nullopt;
-    const Event& e = lists_[w][front_[w]];
+    if (front_[w] == -1) return std::nullopt;
+    const Event& e = front_event(w);
     if (!is_stale(e)) return e;
     refresh_front(w);  // drops it and the list's other stale entries
     mark(w);
@@ -128,11 +174,17 @@ std::optional<Event> EventCalendar::pop() {
   const auto e = peek();
   if (!e) return e;
   const std::int32_t w = tree_[1];
+  mark(w);
+  if (front_[w] == kSlot) {  // the list is untouched: its best stands
+    slot_[w].time = kEmpty;
+    --size_;
+    settle_front(w);
+    return e;
+  }
   auto& l = lists_[w];
   l[front_[w]] = l.back();
   l.pop_back();
   --size_;
-  mark(w);
   is_dirty_[w] |= kFrontStale;
   return e;
 }
@@ -149,6 +201,8 @@ std::vector<Event> EventCalendar::entries() const {
   for (const auto& l : lists_)
     for (const Event& e : l)
       if (!is_stale(e)) all.push_back(e);
+  for (const Event& e : slot_)
+    if (e.time != kEmpty && !is_stale(e)) all.push_back(e);
   std::sort(all.begin(), all.end(), earlier);
   return all;
 }

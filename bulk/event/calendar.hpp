@@ -12,6 +12,10 @@
 // particle, 14 levels) a scheduled event costs an append, and a processed one a scan of a short
 // list and one leaf-to-root pass of a tree of N leaves.
 //
+// A particle's next cell crossing (the most frequent event) is kept apart from its list, in a slot
+// of one event per particle that every new crossing replaces (`schedule_crossing`): the list's front
+// is the earlier of the two, and a crossing costs neither an append nor a scan of the list.
+//
 // Order: a strict total order on (time, type, a, b, counters), so the sequence of events popped
 // depends only on the set of valid events scheduled, not on the order of scheduling, on which list
 // holds an event, or on the layout: runs are bitwise reproducible. Pair events are stored with a < b.
@@ -59,6 +63,9 @@ class EventCalendar {
   // time (kNever: no collision predicted) is not scheduled and returns false. NaN times and
   // particle indices out of range throw std::invalid_argument.
   bool schedule(double time, EventType type, std::int32_t a, std::int32_t b = kNoParticle);
+  // The particle's next cell crossing, replacing the one in its slot (kNever: none). The same event,
+  // in the same order, as schedule(time, cell_crossing, particle); renew drops it with the list.
+  bool schedule_crossing(double time, std::int32_t particle);
 
   bool is_stale(const Event& e) const;
   // The next valid event (stale ones on the way are discarded), without removing it.
@@ -80,20 +87,25 @@ class EventCalendar {
   std::size_t list_of(std::int32_t particle) const {
     return particle == kNoParticle ? counters_.size() : static_cast<std::size_t>(particle);
   }
+  static constexpr std::int32_t kSlot = -2;  // front_: the crossing slot holds the front
+  const Event& front_event(std::int32_t x) const { return front_[x] == kSlot ? slot_[x] : lists_[x][front_[x]]; }
   bool before(std::int32_t x, std::int32_t y) const {  // list x's front before list y's
     const double tx = front_time_[x], ty = front_time_[y];
     if (tx != ty) return tx < ty;
-    if (front_[x] < 0 || front_[y] < 0) return front_[y] < 0 && front_[x] >= 0;
-    return earlier(lists_[x][front_[x]], lists_[y][front_[y]]);
+    if (front_[x] == -1 || front_[y] == -1) return front_[y] == -1 && front_[x] != -1;
+    return earlier(front_event(x), front_event(y));
   }
   void refresh_front(std::size_t list);  // drops the list's stale entries, finds its earliest
+  void settle_front(std::size_t list);   // the front: the earlier of the list's best and the slot
   void mark(std::size_t list);           // its front changed: the tree is updated before the next peek
   void update_tree();
   void rebuild_tree();
 
   std::vector<std::uint64_t> counters_;
   std::vector<std::vector<Event>> lists_;  // per particle, plus one for particle-less events
-  std::vector<std::int32_t> front_;        // index of each list's earliest entry, −1 if empty
+  std::vector<Event> slot_;                // per list, the next crossing (time kEmpty: none)
+  std::vector<std::int32_t> best_;         // index of each list's earliest entry, −1 if empty
+  std::vector<std::int32_t> front_;        // best_, or kSlot when the slot is earlier, −1 if both empty
   std::vector<double> front_time_;         // its time (kNever if empty)
   std::vector<std::int32_t> tree_;         // tournament tree: node k holds the winning list of its leaves
   std::vector<std::int32_t> dirty_;        // lists whose front changed since the last tree update

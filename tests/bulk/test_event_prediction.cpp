@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -674,5 +675,83 @@ TEST(Calendar, TiesAreBrokenByTypeThenParticlesWhateverTheSchedulingOrder) {
   }
 }
 
+// The calendar against the definition of its order: after any sequence of schedules, crossings,
+// renewals, invalidations and pops, the next event popped is the earliest (by `earlier`) of the valid
+// events scheduled and not yet popped, where a particle's crossing replaces its previous one.
+TEST(Calendar, PopsTheEarliestValidEventAgainstABruteForceReference) {
+  constexpr int n = 37;
+  EventCalendar c(n);
+  std::vector<Event> reference;                 // scheduled and not popped, stale or not
+  std::vector<std::optional<Event>> crossing(n);  // each particle's latest crossing, if not popped
+  std::vector<std::uint64_t> counters(n, 0);
+  auto stale = [&](const Event& e) {
+    return (e.a != kNoParticle && counters[e.a] != e.count_a) || (e.b != kNoParticle && counters[e.b] != e.count_b);
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> particle(0, n - 1), action(0, 9);
+  std::uniform_int_distribution<int> tick(0, 40);  // few distinct times: ties broken by type, particles, counters
+  double now = 0.0;
+  long pops = 0;
+  for (int step = 0; step < 20000; ++step) {
+    const int a = particle(rng);
+    const double time = now + 0.125 * tick(rng);
+    switch (action(rng)) {
+      case 0: case 1: case 2: {
+        const int b = particle(rng);
+        const EventType type = b == a ? EventType::bottom_wall : EventType::pair_collision;
+        c.schedule(time, type, a, b == a ? kNoParticle : b);
+        Event e{time, type, std::min(a, b), b == a ? kNoParticle : std::max(a, b), 0, 0};
+        e.count_a = counters[e.a];
+        if (e.b != kNoParticle) e.count_b = counters[e.b];
+        reference.push_back(e);
+        break;
+      }
+      case 3: case 4: {
+        const double t = tick(rng) == 0 ? kNever : time;
+        c.schedule_crossing(t, a);
+        crossing[a].reset();
+        if (t != kNever) crossing[a] = Event{t, EventType::cell_crossing, a, kNoParticle, counters[a], 0};
+        break;
+      }
+      case 5: c.renew(a); ++counters[a]; crossing[a].reset(); break;
+      case 6: c.invalidate(a); ++counters[a]; break;
+      default: {
+        std::vector<Event> valid;
+        for (const Event& e : reference)
+          if (!stale(e)) valid.push_back(e);
+        for (const auto& e : crossing)
+          if (e && !stale(*e)) valid.push_back(*e);
+        const auto got = c.pop();
+        if (valid.empty()) {
+          ASSERT_FALSE(got.has_value()) << "step " << step;
+          break;
+        }
+        const Event want = *std::min_element(valid.begin(), valid.end(), earlier);
+        ASSERT_TRUE(got.has_value()) << "step " << step;
+        ASSERT_EQ(got->time, want.time) << "step " << step;
+        ASSERT_EQ(got->type, want.type) << "step " << step;
+        ASSERT_EQ(got->a, want.a) << "step " << step;
+        ASSERT_EQ(got->b, want.b) << "step " << step;
+        ASSERT_EQ(got->count_a, want.count_a) << "step " << step;
+        ASSERT_EQ(got->count_b, want.count_b) << "step " << step;
+        if (want.type == EventType::cell_crossing)
+          crossing[want.a].reset();
+        else
+          reference.erase(std::find_if(reference.begin(), reference.end(), [&](const Event& e) {
+            return e.time == want.time && e.type == want.type && e.a == want.a && e.b == want.b &&
+                   e.count_a == want.count_a && e.count_b == want.count_b;
+          }));
+        now = got->time;
+        ++pops;
+      }
+    }
+  }
+  EXPECT_GT(pops, 3000);
+  // The checkpoint view: the valid events, crossings included.
+  std::size_t valid = 0;
+  for (const Event& e : reference) valid += !stale(e);
+  for (const auto& e : crossing) valid += e && !stale(*e);
+  EXPECT_EQ(c.entries().size(), valid);
+}
 }  // namespace
 }  // namespace stickslip::bulk::event
