@@ -354,7 +354,7 @@ void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sa
   for (;;) {
     const auto next = calendar_.peek();
     if (!next || next->time > target) break;
-    calendar_.pop();
+    calendar_.drop_front();
     const event::Event& e = *next;
     switch (e.type) {
       case EventType::pair_collision: collide_pair(e.a, e.b, e.time, sampling, log); break;

@@ -11,8 +11,6 @@ namespace stickslip::bulk::event {
 
 namespace {
 constexpr double kEmpty = std::numeric_limits<double>::infinity();
-constexpr std::uint8_t kTreeStale = 1;   // the list's front changed: its leaf-to-root path is out of date
-constexpr std::uint8_t kFrontStale = 2;  // an entry was removed from the list: its front is unknown
 }  // namespace
 
 EventCalendar::EventCalendar(std::size_t particles) : counters_(particles, 0) { clear(); }
@@ -91,31 +89,14 @@ void EventCalendar::update_tree() {
   dirty_.clear();
 }
 
-bool EventCalendar::schedule(double time, EventType type, std::int32_t a, std::int32_t b) {
+bool EventCalendar::refuse(double time, std::int32_t a, std::int32_t b) const {
   if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule: time is NaN");
   if (!std::isfinite(time)) return false;
   const auto n = static_cast<std::int64_t>(counters_.size());
   for (std::int32_t p : {a, b})
     if (p != kNoParticle && (p < 0 || p >= n))
       throw std::invalid_argument("EventCalendar::schedule: particle " + std::to_string(p) + " out of range");
-  const std::size_t owner = list_of(a);
-  if (a != kNoParticle && b != kNoParticle && b < a) std::swap(a, b);
-  Event e{time, type, a, b, 0, 0};
-  if (a != kNoParticle) e.count_a = counters_[static_cast<std::size_t>(a)];
-  if (b != kNoParticle) e.count_b = counters_[static_cast<std::size_t>(b)];
-  auto& l = lists_[owner];
-  l.push_back(e);
-  ++size_;
-  if (is_dirty_[owner] & kFrontStale) return true;  // the front is found again before the next peek
-  if (best_[owner] < 0 || earlier(e, l[best_[owner]])) {
-    best_[owner] = static_cast<std::int32_t>(l.size() - 1);
-    if (front_[owner] == -1 || earlier(e, front_event(static_cast<std::int32_t>(owner)))) {
-      front_[owner] = best_[owner];
-      front_time_[owner] = time;
-      mark(owner);
-    }
-  }
-  return true;
+  return false;
 }
 
 bool EventCalendar::schedule_crossing(double time, std::int32_t particle) {
@@ -172,21 +153,24 @@ std::optional<Event> EventCalendar::peek() {
 
 std::optional<Event> EventCalendar::pop() {
   const auto e = peek();
-  if (!e) return e;
+  if (e) drop_front();
+  return e;
+}
+
+void EventCalendar::drop_front() {
   const std::int32_t w = tree_[1];
   mark(w);
   if (front_[w] == kSlot) {  // the list is untouched: its best stands
     slot_[w].time = kEmpty;
     --size_;
     settle_front(w);
-    return e;
+    return;
   }
   auto& l = lists_[w];
   l[front_[w]] = l.back();
   l.pop_back();
   --size_;
   is_dirty_[w] |= kFrontStale;
-  return e;
 }
 
 void EventCalendar::compact() {

@@ -20,9 +20,12 @@
 // depends only on the set of valid events scheduled, not on the order of scheduling, on which list
 // holds an event, or on the layout: runs are bitwise reproducible. Pair events are stored with a < b.
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace stickslip::bulk::event {
@@ -62,7 +65,31 @@ class EventCalendar {
   // Schedules an event stamped with the current counters of a and b, in a's list. A non-finite
   // time (kNever: no collision predicted) is not scheduled and returns false. NaN times and
   // particle indices out of range throw std::invalid_argument.
-  bool schedule(double time, EventType type, std::int32_t a, std::int32_t b = kNoParticle);
+  bool schedule(double time, EventType type, std::int32_t a, std::int32_t b = kNoParticle) {
+    const std::size_t n = counters_.size();
+    // NaN, ±∞ and particles out of range leave by the out-of-line path (refused or thrown).
+    if (!(std::abs(time) < kNoTime) || (a != kNoParticle && static_cast<std::size_t>(a) >= n) ||
+        (b != kNoParticle && static_cast<std::size_t>(b) >= n))
+      return refuse(time, a, b);
+    const std::size_t owner = list_of(a);
+    if (a != kNoParticle && b != kNoParticle && b < a) std::swap(a, b);
+    Event e{time, type, a, b, 0, 0};
+    if (a != kNoParticle) e.count_a = counters_[static_cast<std::size_t>(a)];
+    if (b != kNoParticle) e.count_b = counters_[static_cast<std::size_t>(b)];
+    auto& l = lists_[owner];
+    l.push_back(e);
+    ++size_;
+    if (is_dirty_[owner] & kFrontStale) return true;  // the front is found again before the next peek
+    if (best_[owner] < 0 || earlier(e, l[best_[owner]])) {
+      best_[owner] = static_cast<std::int32_t>(l.size() - 1);
+      if (front_[owner] == -1 || earlier(e, front_event(static_cast<std::int32_t>(owner)))) {
+        front_[owner] = best_[owner];
+        front_time_[owner] = time;
+        mark(owner);
+      }
+    }
+    return true;
+  }
   // The particle's next cell crossing, replacing the one in its slot (kNever: none). The same event,
   // in the same order, as schedule(time, cell_crossing, particle); renew drops it with the list.
   bool schedule_crossing(double time, std::int32_t particle);
@@ -72,6 +99,8 @@ class EventCalendar {
   std::optional<Event> peek();
   // The next valid event, removed.
   std::optional<Event> pop();
+  // Removes the event the last peek returned (no call in between that changes the calendar).
+  void drop_front();
 
   std::size_t size() const { return size_; }  // scheduled, stale ones included (until dropped)
   void clear();
@@ -87,6 +116,11 @@ class EventCalendar {
   std::size_t list_of(std::int32_t particle) const {
     return particle == kNoParticle ? counters_.size() : static_cast<std::size_t>(particle);
   }
+  static constexpr double kNoTime = std::numeric_limits<double>::infinity();
+  static constexpr std::uint8_t kTreeStale = 1;   // the list's front changed: its leaf-to-root path is out of date
+  static constexpr std::uint8_t kFrontStale = 2;  // an entry was removed from the list: its front is unknown
+  // Why schedule takes no event: a NaN time or a particle out of range throws, ±∞ returns false.
+  bool refuse(double time, std::int32_t a, std::int32_t b) const;
   static constexpr std::int32_t kSlot = -2;  // front_: the crossing slot holds the front
   const Event& front_event(std::int32_t x) const { return front_[x] == kSlot ? slot_[x] : lists_[x][front_[x]]; }
   bool before(std::int32_t x, std::int32_t y) const {  // list x's front before list y's
