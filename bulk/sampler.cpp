@@ -27,25 +27,37 @@ void Sampler::add(const std::vector<Vec3>& position, const std::vector<Vec3>& ve
   const int block = static_cast<int>(std::min<long>(samples / samples_per_block, blocks - 1));
   const double inv_u0 = 1.0 / u0, spin_scale = 0.5 * diameter / u0;  // Ω = dω/(2U_0)
   double* tot = &totals[static_cast<std::size_t>(block) * 3];
-  for (std::size_t p = 0; p < position.size(); ++p) {
+  double* const block_acc = at(block, 0);
+  // The totals in registers (the same sums in the same order as accumulating into tot).
+  double tot_n = tot[0], tot_t = tot[1], tot_r = tot[2];
+  const std::size_t n = position.size();
+  for (std::size_t p = 0; p < n; ++p) {
     const double z = position[p].z - z_wall;
-    int bin = static_cast<int>(std::floor(z / bin_width));
-    bin = std::clamp(bin, 0, bins - 1);
-    double* a = at(block, bin);
+    // Truncation, not floor: they differ only for −1 < z/w < 0, which the clamp takes to bin 0 either way.
+    const int bin = std::clamp(static_cast<int>(z / bin_width), 0, bins - 1);
     const Vec3 v = inv_u0 * velocity[p];
     const Vec3 w = spin_scale * omega[p];
+    double* a = block_acc + static_cast<std::size_t>(bin) * kBinFields;
     a[0] += 1.0;
-    const double vc[3] = {v.x, v.y, v.z}, wc[3] = {w.x, w.y, w.z};
-    for (int c = 0; c < 3; ++c) {
-      a[1 + c] += vc[c];
-      a[4 + c] += vc[c] * vc[c];
-      a[7 + c] += wc[c];
-      a[10 + c] += wc[c] * wc[c];
-    }
-    tot[0] += 1.0;
-    tot[1] += norm2(v);
-    tot[2] += contact::kInertiaFactor * norm2(w);
+    a[1] += v.x;
+    a[2] += v.y;
+    a[3] += v.z;
+    a[4] += v.x * v.x;
+    a[5] += v.y * v.y;
+    a[6] += v.z * v.z;
+    a[7] += w.x;
+    a[8] += w.y;
+    a[9] += w.z;
+    a[10] += w.x * w.x;
+    a[11] += w.y * w.y;
+    a[12] += w.z * w.z;
+    tot_n += 1.0;
+    tot_t += norm2(v);
+    tot_r += contact::kInertiaFactor * norm2(w);
   }
+  tot[0] = tot_n;
+  tot[1] = tot_t;
+  tot[2] = tot_r;
   ++block_samples[block];
   ++samples;
 }
