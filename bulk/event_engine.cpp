@@ -58,7 +58,7 @@ void EventEngine::start(const Particles& initial) {
   n_ = initial.size();
   x_ = initial.position;
   v_ = initial.velocity;
-  w_ = initial.spin;
+  spins() = initial.spin;
   t_.assign(n_, 0.0);
   last_collision_.assign(n_, -std::numeric_limits<double>::infinity());
   cell_.assign(n_, 0);
@@ -268,7 +268,7 @@ void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactL
   // At contact |r_ij| = d < L/2, so the minimum image is the colliding one.
   const Vec3 r = event::minimum_image(x_[i] - x_[j], scene_.base_length, scene_.base_length);
   const Vec3 n = (-1.0 / norm(r)) * r;  // from i to j
-  const collision::BodyState pre{v_[i], v_[j], w_[i], w_[j]};
+  const collision::BodyState pre{v_[i], v_[j], spins()[i], spins()[j]};
   const auto g = collision::contact_point_velocity(pre, n, ContactKind::pair, d);
   calendar_.renew(i);
   calendar_.renew(j);
@@ -280,8 +280,8 @@ void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactL
                                    scene_.law.mass, d);
     v_[i] = post.v_i;
     v_[j] = post.v_j;
-    w_[i] = post.omega_i;
-    w_[j] = post.omega_j;
+    spins()[i] = post.omega_i;
+    spins()[j] = post.omega_j;
     last_collision_[i] = last_collision_[j] = now;
     ++pair_collisions_;
     ++collisions_this_process_;
@@ -297,7 +297,7 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
   const bool bottom = wall == kBottomWall;
   const Vec3 v_wall{0.0, 0.0, bottom ? wall_.velocity(now) : 0.0};
   const Vec3 n{0.0, 0.0, bottom ? -1.0 : 1.0};  // from the particle to the wall
-  const collision::BodyState pre{v_[i] - v_wall, Vec3{}, w_[i], Vec3{}};
+  const collision::BodyState pre{v_[i] - v_wall, Vec3{}, spins()[i], Vec3{}};
   const auto g = collision::contact_point_velocity(pre, n, ContactKind::wall, scene_.law.diameter);
   calendar_.renew(i);
   if (g.normal > 0.0) {
@@ -307,7 +307,7 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
         collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::wall,
                                    scene_.law.mass, scene_.law.diameter);
     v_[i] = post.v_i + v_wall;
-    w_[i] = post.omega_i;
+    spins()[i] = post.omega_i;
     last_collision_[i] = now;
     ++wall_collisions_;
     ++collisions_this_process_;
@@ -398,7 +398,6 @@ const Particles& EventEngine::particles(const RunClock& clock) const {
   const double g = scene_.gravity, L = scene_.base_length;
   synchronized_.position.resize(n_);
   synchronized_.velocity.resize(n_);
-  synchronized_.spin = w_;
   for (int i = 0; i < n_; ++i) {
     Vec3 r = event::position_at(x_[i], v_[i], t_[i], clock.time, g);
     // r −= L⌊r/L⌋ without the division (a particle is in its column up to round-off, −L ≤ r < 2L).
@@ -488,7 +487,7 @@ void EventEngine::write_state(checkpoint_io::Writer& w) const {
   w.put<std::int32_t>(n_);
   w.put_vector(x_);
   w.put_vector(v_);
-  w.put_vector(w_);
+  w.put_vector(spins());
   w.put_vector(t_);
   w.put_vector(last_collision_);
   w.put<std::uint64_t>(head_.size());
@@ -505,7 +504,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   n_ = r.get<std::int32_t>();
   r.get_vector(x_);
   r.get_vector(v_);
-  r.get_vector(w_);
+  r.get_vector(spins());
   r.get_vector(t_);
   r.get_vector(last_collision_);
   const auto n_cells = r.get<std::uint64_t>();
@@ -521,7 +520,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   for (long* c : {&pair_collisions_, &wall_collisions_, &crossings_, &tc_model_events_, &events_}) r.get(*c);
   const std::size_t n = static_cast<std::size_t>(n_);
   if (n_ < 0 || n != static_cast<std::size_t>(scene_.particle_count()) || x_.size() != n || v_.size() != n ||
-      w_.size() != n || t_.size() != n || last_collision_.size() != n || cell_.size() != n || counters.size() != n)
+      spins().size() != n || t_.size() != n || last_collision_.size() != n || cell_.size() != n || counters.size() != n)
     throw std::runtime_error("checkpoint is inconsistent with its scene");
   // The cells' lists are rebuilt (their order does not matter: the calendar orders the events).
   head_.assign(n_cells, -1);

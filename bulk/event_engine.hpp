@@ -87,8 +87,10 @@ class EventEngine final : public Engine {
   double layer_height_ = 0;  // h ≥ d
 
   // Per particle: the state at its own time t_ (lazy free flight), spin, cell, last collision.
+  // Spins do not change in flight: they are kept in the synchronized state itself (no copy per sample).
   int n_ = 0;
-  std::vector<Vec3> x_, v_, w_;
+  std::vector<Vec3> x_, v_;
+  std::vector<Vec3>& spins() const { return synchronized_.spin; }
   std::vector<double> t_;
   std::vector<double> last_collision_;
   std::vector<std::int32_t> cell_;
