@@ -56,22 +56,23 @@ EventEngine::EventEngine(const Scene& scene, const Particles* initial)
 void EventEngine::start(const Particles& initial) {
   ++state_version_;
   n_ = initial.size();
-  x_ = initial.position;
-  v_ = initial.velocity;
+  flight_.assign(n_, Flight{});
+  for (int i = 0; i < n_; ++i) {
+    flight_[i].r = initial.position[i];
+    flight_[i].v = initial.velocity[i];
+  }
   spins() = initial.spin;
-  t_.assign(n_, 0.0);
   last_collision_.assign(n_, -std::numeric_limits<double>::infinity());
   cell_.assign(n_, 0);
   crossing_direction_.assign(n_, 0);
-  next_.assign(n_, -1);
   previous_.assign(n_, -1);
   head_.assign(static_cast<std::size_t>(columns_) * columns_ * layers_, -1);
   calendar_ = event::EventCalendar(static_cast<std::size_t>(n_));
   const double L = scene_.base_length;
   for (int i = 0; i < n_; ++i) {
-    x_[i].x -= L * std::floor(x_[i].x / L);
-    x_[i].y -= L * std::floor(x_[i].y / L);
-    insert_into_cell(i, cell_of(x_[i].x, x_[i].y, x_[i].z));
+    flight_[i].r.x -= L * std::floor(flight_[i].r.x / L);
+    flight_[i].r.y -= L * std::floor(flight_[i].r.y / L);
+    insert_into_cell(i, cell_of(flight_[i].r.x, flight_[i].r.y, flight_[i].r.z));
   }
   for (int i = 0; i < n_; ++i) predict(i, 0.0);
 }
@@ -90,23 +91,23 @@ int EventEngine::cell_of(double x, double y, double z) const {
 void EventEngine::insert_into_cell(int i, int cell) {
   cell_[i] = cell;
   previous_[i] = -1;
-  next_[i] = head_[cell];
-  if (next_[i] >= 0) previous_[next_[i]] = i;
+  flight_[i].next = head_[cell];
+  if (flight_[i].next >= 0) previous_[flight_[i].next] = i;
   head_[cell] = i;
 }
 
 void EventEngine::remove_from_cell(int i) {
   if (previous_[i] >= 0)
-    next_[previous_[i]] = next_[i];
+    flight_[previous_[i]].next = flight_[i].next;
   else
-    head_[cell_[i]] = next_[i];
-  if (next_[i] >= 0) previous_[next_[i]] = previous_[i];
+    head_[cell_[i]] = flight_[i].next;
+  if (flight_[i].next >= 0) previous_[flight_[i].next] = previous_[i];
 }
 
 void EventEngine::bring_to(int i, double t) {
-  x_[i] = event::position_at(x_[i], v_[i], t_[i], t, scene_.gravity);
-  v_[i] = event::velocity_at(v_[i], t_[i], t, scene_.gravity);
-  t_[i] = t;
+  flight_[i].r = event::position_at(flight_[i].r, flight_[i].v, flight_[i].t, t, scene_.gravity);
+  flight_[i].v = event::velocity_at(flight_[i].v, flight_[i].t, t, scene_.gravity);
+  flight_[i].t = t;
 }
 
 // Next crossing of a cell boundary from the particle's stored state: its time and direction.
@@ -164,17 +165,17 @@ NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int c
 [[gnu::always_inline]] inline void EventEngine::predict_pair_with(int i, int cell, double shift_x, double shift_y, double now, const Vec3& ri,
                                     const Vec3& vi) {
   const double g = scene_.gravity, d = scene_.law.diameter;
-  for (int j = head_[cell]; j >= 0; j = next_[j]) {
+  for (int j = head_[cell]; j >= 0; j = flight_[j].next) {
     if (j == i) continue;
     // Vertical separation first: relative motion is a straight line, so a pair more than d apart
     // in z and not approaching in z never touches (most of a tall column's members).
-    const double tau = now - t_[j];
-    const double dz = ri.z - (x_[j].z + tau * (v_[j].z - 0.5 * g * tau)), dvz = vi.z - (v_[j].z - g * tau);
+    const double tau = now - flight_[j].t;
+    const double dz = ri.z - (flight_[j].r.z + tau * (flight_[j].v.z - 0.5 * g * tau)), dvz = vi.z - (flight_[j].v.z - g * tau);
     if (std::abs(dz) > d && dz * dvz >= 0.0) continue;
-    Vec3 rj = event::position_at(x_[j], v_[j], t_[j], now, g);
+    Vec3 rj = event::position_at(flight_[j].r, flight_[j].v, flight_[j].t, now, g);
     rj.x += shift_x;
     rj.y += shift_y;
-    const double when = event::predict_pair(ri - rj, vi - event::velocity_at(v_[j], t_[j], now, g), now, d);
+    const double when = event::predict_pair(ri - rj, vi - event::velocity_at(flight_[j].v, flight_[j].t, now, g), now, d);
     if (when != kNever) calendar_.schedule(when, EventType::pair_collision, i, j);
   }
 }
@@ -183,7 +184,7 @@ void EventEngine::predict(int i, double now, int crossing) {
   const int column = cell_[i] / layers_, layer = cell_[i] % layers_;
   const int cx = column % columns_, cy = column / columns_;
   const double L = scene_.base_length, g = scene_.gravity;
-  const Vec3 ri = event::position_at(x_[i], v_[i], t_[i], now, g), vi = event::velocity_at(v_[i], t_[i], now, g);
+  const Vec3 ri = event::position_at(flight_[i].r, flight_[i].v, flight_[i].t, now, g), vi = event::velocity_at(flight_[i].v, flight_[i].t, now, g);
   // Layers from..to (clipped) of the column at offset (dx, dy).
   auto neighbour = [&](int dx, int dy, int from = -1, int to = 1) {
     int nx = cx + dx, ny = cy + dy;
@@ -228,7 +229,7 @@ void EventEngine::predict(int i, double now, int crossing) {
 
 void EventEngine::schedule_next_crossing(int i, int cx, int cy, int layer) {
   const NextCrossing c =
-      next_crossing(x_[i], v_[i], t_[i], cx, cy, layer, layers_, column_width_, layer_height_, scene_.gravity);
+      next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, cx, cy, layer, layers_, column_width_, layer_height_, scene_.gravity);
   crossing_direction_[i] = static_cast<std::int8_t>(c.direction);
   calendar_.schedule_crossing(c.time, i);
 }
@@ -266,9 +267,9 @@ void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactL
   bring_to(j, now);
   const double d = scene_.law.diameter;
   // At contact |r_ij| = d < L/2, so the minimum image is the colliding one.
-  const Vec3 r = event::minimum_image(x_[i] - x_[j], scene_.base_length, scene_.base_length);
+  const Vec3 r = event::minimum_image(flight_[i].r - flight_[j].r, scene_.base_length, scene_.base_length);
   const Vec3 n = (-1.0 / norm(r)) * r;  // from i to j
-  const collision::BodyState pre{v_[i], v_[j], spins()[i], spins()[j]};
+  const collision::BodyState pre{flight_[i].v, flight_[j].v, spins()[i], spins()[j]};
   const auto g = collision::contact_point_velocity(pre, n, ContactKind::pair, d);
   calendar_.renew(i);
   calendar_.renew(j);
@@ -278,8 +279,8 @@ void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactL
     const collision::BodyState post =
         collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::pair,
                                    scene_.law.mass, d);
-    v_[i] = post.v_i;
-    v_[j] = post.v_j;
+    flight_[i].v = post.v_i;
+    flight_[j].v = post.v_j;
     spins()[i] = post.omega_i;
     spins()[j] = post.omega_j;
     last_collision_[i] = last_collision_[j] = now;
@@ -297,7 +298,7 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
   const bool bottom = wall == kBottomWall;
   const Vec3 v_wall{0.0, 0.0, bottom ? wall_.velocity(now) : 0.0};
   const Vec3 n{0.0, 0.0, bottom ? -1.0 : 1.0};  // from the particle to the wall
-  const collision::BodyState pre{v_[i] - v_wall, Vec3{}, spins()[i], Vec3{}};
+  const collision::BodyState pre{flight_[i].v - v_wall, Vec3{}, spins()[i], Vec3{}};
   const auto g = collision::contact_point_velocity(pre, n, ContactKind::wall, scene_.law.diameter);
   calendar_.renew(i);
   if (g.normal > 0.0) {
@@ -306,7 +307,7 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
     const collision::BodyState post =
         collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::wall,
                                    scene_.law.mass, scene_.law.diameter);
-    v_[i] = post.v_i + v_wall;
+    flight_[i].v = post.v_i + v_wall;
     spins()[i] = post.omega_i;
     last_collision_[i] = now;
     ++wall_collisions_;
@@ -327,16 +328,16 @@ void EventEngine::cross(int i, double now) {
   int nx = cx, ny = cy;
   switch (direction) {
     case kPlusX:
-      if (++nx == columns_) nx = 0, x_[i].x -= L;
+      if (++nx == columns_) nx = 0, flight_[i].r.x -= L;
       break;
     case kMinusX:
-      if (--nx < 0) nx = columns_ - 1, x_[i].x += L;
+      if (--nx < 0) nx = columns_ - 1, flight_[i].r.x += L;
       break;
     case kPlusY:
-      if (++ny == columns_) ny = 0, x_[i].y -= L;
+      if (++ny == columns_) ny = 0, flight_[i].r.y -= L;
       break;
     case kMinusY:
-      if (--ny < 0) ny = columns_ - 1, x_[i].y += L;
+      if (--ny < 0) ny = columns_ - 1, flight_[i].r.y += L;
       break;
     case kPlusZ: ++layer; break;
     default: --layer; break;
@@ -362,8 +363,8 @@ void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sa
       case EventType::top_wall: collide_wall(e.a, kTopWall, e.time, sampling, log); break;
       case EventType::cell_crossing: cross(e.a, e.time); break;
       case EventType::wall_zone: {
-        const Vec3 r = event::position_at(x_[e.a], v_[e.a], t_[e.a], e.time, scene_.gravity);
-        const Vec3 v = event::velocity_at(v_[e.a], t_[e.a], e.time, scene_.gravity);
+        const Vec3 r = event::position_at(flight_[e.a].r, flight_[e.a].v, flight_[e.a].t, e.time, scene_.gravity);
+        const Vec3 v = event::velocity_at(flight_[e.a].v, flight_[e.a].t, e.time, scene_.gravity);
         calendar_.schedule(event::predict_bottom_wall(r.z, v.z, e.time, kNever, radius_, scene_.gravity, wall_).time,
                            EventType::bottom_wall, e.a);
         break;
@@ -399,12 +400,12 @@ const Particles& EventEngine::particles(const RunClock& clock) const {
   synchronized_.position.resize(n_);
   synchronized_.velocity.resize(n_);
   for (int i = 0; i < n_; ++i) {
-    Vec3 r = event::position_at(x_[i], v_[i], t_[i], clock.time, g);
+    Vec3 r = event::position_at(flight_[i].r, flight_[i].v, flight_[i].t, clock.time, g);
     // r −= L⌊r/L⌋ without the division (a particle is in its column up to round-off, −L ≤ r < 2L).
     if (r.x < 0.0) r.x += L; else if (r.x >= L) r.x -= L;
     if (r.y < 0.0) r.y += L; else if (r.y >= L) r.y -= L;
     synchronized_.position[i] = r;
-    synchronized_.velocity[i] = event::velocity_at(v_[i], t_[i], clock.time, g);
+    synchronized_.velocity[i] = event::velocity_at(flight_[i].v, flight_[i].t, clock.time, g);
   }
   return synchronized_;
 }
@@ -485,10 +486,13 @@ event::Event get_event(checkpoint_io::Reader& r, int n) {
 
 void EventEngine::write_state(checkpoint_io::Writer& w) const {
   w.put<std::int32_t>(n_);
-  w.put_vector(x_);
-  w.put_vector(v_);
+  std::vector<Vec3> x(n_), v(n_);
+  std::vector<double> t(n_);
+  for (int i = 0; i < n_; ++i) x[i] = flight_[i].r, v[i] = flight_[i].v, t[i] = flight_[i].t;
+  w.put_vector(x);
+  w.put_vector(v);
   w.put_vector(spins());
-  w.put_vector(t_);
+  w.put_vector(t);
   w.put_vector(last_collision_);
   w.put<std::uint64_t>(head_.size());
   w.put_vector(cell_);
@@ -502,10 +506,12 @@ void EventEngine::write_state(checkpoint_io::Writer& w) const {
 void EventEngine::read_state(checkpoint_io::Reader& r) {
   ++state_version_;
   n_ = r.get<std::int32_t>();
-  r.get_vector(x_);
-  r.get_vector(v_);
+  std::vector<Vec3> x, v;
+  std::vector<double> t;
+  r.get_vector(x);
+  r.get_vector(v);
   r.get_vector(spins());
-  r.get_vector(t_);
+  r.get_vector(t);
   r.get_vector(last_collision_);
   const auto n_cells = r.get<std::uint64_t>();
   if (n_cells != static_cast<std::uint64_t>(columns_) * columns_ * layers_)
@@ -519,12 +525,13 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   for (auto& e : events) e = get_event(r, n_);
   for (long* c : {&pair_collisions_, &wall_collisions_, &crossings_, &tc_model_events_, &events_}) r.get(*c);
   const std::size_t n = static_cast<std::size_t>(n_);
-  if (n_ < 0 || n != static_cast<std::size_t>(scene_.particle_count()) || x_.size() != n || v_.size() != n ||
-      spins().size() != n || t_.size() != n || last_collision_.size() != n || cell_.size() != n || counters.size() != n)
+  if (n_ < 0 || n != static_cast<std::size_t>(scene_.particle_count()) || x.size() != n || v.size() != n ||
+      spins().size() != n || t.size() != n || last_collision_.size() != n || cell_.size() != n || counters.size() != n)
     throw std::runtime_error("checkpoint is inconsistent with its scene");
   // The cells' lists are rebuilt (their order does not matter: the calendar orders the events).
   head_.assign(n_cells, -1);
-  next_.assign(n, -1);
+  flight_.assign(n, Flight{});
+  for (std::size_t i = 0; i < n; ++i) flight_[i].r = x[i], flight_[i].v = v[i], flight_[i].t = t[i];
   previous_.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (cell_[i] < 0 || static_cast<std::uint64_t>(cell_[i]) >= n_cells)
@@ -534,7 +541,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   crossing_direction_.assign(n, 0);
   for (int i = 0; i < n_; ++i) {
     const int column = cell_[i] / layers_;
-    crossing_direction_[i] = static_cast<std::int8_t>(next_crossing(x_[i], v_[i], t_[i], column % columns_,
+    crossing_direction_[i] = static_cast<std::int8_t>(next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, column % columns_,
                                                                     column / columns_, cell_[i] % layers_, layers_,
                                                                     column_width_, layer_height_, scene_.gravity)
                                                           .direction);

@@ -86,20 +86,27 @@ class EventEngine final : public Engine {
   int layers_ = 1;           // per column; layer k holds k h ≤ z < (k + 1) h (the first and last open-ended)
   double layer_height_ = 0;  // h ≥ d
 
-  // Per particle: the state at its own time t_ (lazy free flight), spin, cell, last collision.
+  // Per particle: the state at its own time t (lazy free flight), spin, cell, last collision.
   // Spins do not change in flight: they are kept in the synchronized state itself (no copy per sample).
   int n_ = 0;
-  std::vector<Vec3> x_, v_;
+  // What a candidate partner's test reads, in one cache line: the flight (position and velocity at
+  // the particle's own time t) and the next particle of its cell's list (−1 at the end).
+  struct alignas(64) Flight {
+    Vec3 r;
+    double t = 0.0;
+    Vec3 v;
+    std::int32_t next = -1;
+  };
+  std::vector<Flight> flight_;
   std::vector<Vec3>& spins() const { return synchronized_.spin; }
-  std::vector<double> t_;
   std::vector<double> last_collision_;
   std::vector<std::int32_t> cell_;
   // The direction (Crossing) of the scheduled next crossing: a function of the stored state, kept
   // so that the crossing is not solved twice (recomputed by read_state).
   std::vector<std::int8_t> crossing_direction_;
   // The particles of each cell as a doubly linked list (most cells hold 0 or 1): head_ per cell,
-  // next_/previous_ per particle, −1 at the ends. Their order does not matter (calendar order).
-  std::vector<std::int32_t> head_, next_, previous_;
+  // Flight::next/previous_ per particle, −1 at the ends. Their order does not matter (calendar order).
+  std::vector<std::int32_t> head_, previous_;
   event::EventCalendar calendar_;
 
   long pair_collisions_ = 0, wall_collisions_ = 0, crossings_ = 0, tc_model_events_ = 0;
