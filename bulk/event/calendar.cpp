@@ -39,10 +39,6 @@ void EventCalendar::rebuild_tree() {
   }
 }
 
-void EventCalendar::mark(std::size_t list) {
-  if (!is_dirty_[list]) dirty_.push_back(static_cast<std::int32_t>(list));
-  is_dirty_[list] |= kTreeStale;
-}
 
 void EventCalendar::refresh_front(std::size_t list) {
   auto& l = lists_[list];
@@ -65,17 +61,6 @@ void EventCalendar::refresh_front(std::size_t list) {
   settle_front(list);
 }
 
-void EventCalendar::settle_front(std::size_t list) {
-  const std::int32_t best = best_[list];
-  const Event& slot = slot_[list];
-  if (slot.time != kEmpty && (best < 0 || earlier(slot, lists_[list][best]))) {
-    front_[list] = kSlot;
-    front_time_[list] = slot.time;
-  } else {
-    front_[list] = best;
-    front_time_[list] = best < 0 ? kEmpty : lists_[list][best].time;
-  }
-}
 
 void EventCalendar::update_tree() {
   for (const std::int32_t list : dirty_) {
@@ -99,26 +84,10 @@ bool EventCalendar::refuse(double time, std::int32_t a, std::int32_t b) const {
   return false;
 }
 
-bool EventCalendar::schedule_crossing(double time, std::int32_t particle) {
+void EventCalendar::refuse_crossing(double time, std::int32_t particle) const {
   if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule_crossing: time is NaN");
-  if (particle < 0 || static_cast<std::size_t>(particle) >= counters_.size())
-    throw std::invalid_argument("EventCalendar::schedule_crossing: particle " + std::to_string(particle) +
-                                " out of range");
-  const std::size_t list = static_cast<std::size_t>(particle);
-  Event& slot = slot_[list];
-  const bool had = slot.time != kEmpty;
-  const bool finite = std::isfinite(time);
-  if (finite)
-    slot = Event{time, EventType::cell_crossing, particle, kNoParticle, counters_[list], 0};
-  else
-    slot.time = kEmpty;
-  size_ += static_cast<std::size_t>(finite) - static_cast<std::size_t>(had);
-  if (is_dirty_[list] & kFrontStale) return finite;  // the front is found again before the next peek
-  if (front_[list] == kSlot || (finite && (front_[list] == -1 || earlier(slot, front_event(static_cast<std::int32_t>(list)))))) {
-    settle_front(list);
-    mark(list);
-  }
-  return finite;
+  throw std::invalid_argument("EventCalendar::schedule_crossing: particle " + std::to_string(particle) +
+                              " out of range");
 }
 
 void EventCalendar::renew(std::int32_t particle) {

@@ -92,7 +92,25 @@ class EventCalendar {
   }
   // The particle's next cell crossing, replacing the one in its slot (kNever: none). The same event,
   // in the same order, as schedule(time, cell_crossing, particle); renew drops it with the list.
-  bool schedule_crossing(double time, std::int32_t particle);
+  bool schedule_crossing(double time, std::int32_t particle) {
+    if (std::isnan(time) || static_cast<std::size_t>(particle) >= counters_.size()) refuse_crossing(time, particle);
+    const std::size_t list = static_cast<std::size_t>(particle);
+    Event& slot = slot_[list];
+    const bool had = slot.time != kNoTime;
+    const bool finite = std::isfinite(time);
+    if (finite)
+      slot = Event{time, EventType::cell_crossing, particle, kNoParticle, counters_[list], 0};
+    else
+      slot.time = kNoTime;
+    size_ += static_cast<std::size_t>(finite) - static_cast<std::size_t>(had);
+    if (is_dirty_[list] & kFrontStale) return finite;  // the front is found again before the next peek
+    if (front_[list] == kSlot ||
+        (finite && (front_[list] == -1 || earlier(slot, front_event(static_cast<std::int32_t>(list)))))) {
+      settle_front(list);
+      mark(list);
+    }
+    return finite;
+  }
 
   bool is_stale(const Event& e) const;
   // The next valid event (stale ones on the way are discarded), without removing it.
@@ -130,8 +148,24 @@ class EventCalendar {
     return earlier(front_event(x), front_event(y));
   }
   void refresh_front(std::size_t list);  // drops the list's stale entries, finds its earliest
-  void settle_front(std::size_t list);   // the front: the earlier of the list's best and the slot
-  void mark(std::size_t list);           // its front changed: the tree is updated before the next peek
+  // The front: the earlier of the list's best and the slot.
+  void settle_front(std::size_t list) {
+    const std::int32_t best = best_[list];
+    const Event& slot = slot_[list];
+    if (slot.time != kNoTime && (best < 0 || earlier(slot, lists_[list][best]))) {
+      front_[list] = kSlot;
+      front_time_[list] = slot.time;
+    } else {
+      front_[list] = best;
+      front_time_[list] = best < 0 ? kNoTime : lists_[list][best].time;
+    }
+  }
+  // The list's front changed: the tree is updated before the next peek.
+  void mark(std::size_t list) {
+    if (!is_dirty_[list]) dirty_.push_back(static_cast<std::int32_t>(list));
+    is_dirty_[list] |= kTreeStale;
+  }
+  [[noreturn]] void refuse_crossing(double time, std::int32_t particle) const;
   void update_tree();
   void rebuild_tree();
 
