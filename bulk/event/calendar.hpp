@@ -171,7 +171,7 @@ class EventCalendar {
 
   std::vector<std::uint64_t> counters_;
   std::vector<std::vector<Event>> lists_;  // per particle, plus one for particle-less events
-  std::vector<Event> slot_;                // per list, the next crossing (time kEmpty: none)
+  std::vector<Event> slot_;                // per list, the next crossing (time ∞: none)
   std::vector<std::int32_t> best_;         // index of each list's earliest entry, −1 if empty
   std::vector<std::int32_t> front_;        // best_, or kSlot when the slot is earlier, −1 if both empty
   std::vector<double> front_time_;         // its time (kNever if empty)
