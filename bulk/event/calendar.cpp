@@ -11,8 +11,6 @@ namespace stickslip::bulk::event {
 
 namespace {
 constexpr double kEmpty = std::numeric_limits<double>::infinity();
-constexpr std::uint8_t kTreeStale = 1;   // the list's front changed: its leaf-to-root path is out of date
-constexpr std::uint8_t kFrontStale = 2;  // an entry was removed from the list: its front is unknown
 }  // namespace
 
 EventCalendar::EventCalendar(std::size_t particles) : counters_(particles, 0) { clear(); }
@@ -22,6 +20,8 @@ void EventCalendar::clear() {
   leaves_ = 1;
   while (leaves_ < lists) leaves_ *= 2;
   lists_.assign(leaves_, {});
+  slot_.assign(leaves_, Event{kEmpty});
+  best_.assign(leaves_, -1);
   front_.assign(leaves_, -1);
   front_time_.assign(leaves_, kEmpty);
   is_dirty_.assign(leaves_, 0);
@@ -39,10 +39,6 @@ void EventCalendar::rebuild_tree() {
   }
 }
 
-void EventCalendar::mark(std::size_t list) {
-  if (!is_dirty_[list]) dirty_.push_back(static_cast<std::int32_t>(list));
-  is_dirty_[list] |= kTreeStale;
-}
 
 void EventCalendar::refresh_front(std::size_t list) {
   auto& l = lists_[list];
@@ -56,9 +52,15 @@ void EventCalendar::refresh_front(std::size_t list) {
   }
   size_ -= l.size() - kept;
   l.resize(kept);
-  front_[list] = best;
-  front_time_[list] = best < 0 ? kEmpty : l[best].time;
+  best_[list] = best;
+  Event& slot = slot_[list];
+  if (slot.time != kEmpty && is_stale(slot)) {
+    slot.time = kEmpty;
+    --size_;
+  }
+  settle_front(list);
 }
+
 
 void EventCalendar::update_tree() {
   for (const std::int32_t list : dirty_) {
@@ -72,35 +74,29 @@ void EventCalendar::update_tree() {
   dirty_.clear();
 }
 
-bool EventCalendar::schedule(double time, EventType type, std::int32_t a, std::int32_t b) {
+bool EventCalendar::refuse(double time, std::int32_t a, std::int32_t b) const {
   if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule: time is NaN");
   if (!std::isfinite(time)) return false;
   const auto n = static_cast<std::int64_t>(counters_.size());
   for (std::int32_t p : {a, b})
     if (p != kNoParticle && (p < 0 || p >= n))
       throw std::invalid_argument("EventCalendar::schedule: particle " + std::to_string(p) + " out of range");
-  const std::size_t owner = list_of(a);
-  if (a != kNoParticle && b != kNoParticle && b < a) std::swap(a, b);
-  Event e{time, type, a, b, 0, 0};
-  if (a != kNoParticle) e.count_a = counters_[static_cast<std::size_t>(a)];
-  if (b != kNoParticle) e.count_b = counters_[static_cast<std::size_t>(b)];
-  auto& l = lists_[owner];
-  l.push_back(e);
-  ++size_;
-  if (is_dirty_[owner] & kFrontStale) return true;  // the front is found again before the next peek
-  if (front_[owner] < 0 || earlier(e, l[front_[owner]])) {
-    front_[owner] = static_cast<std::int32_t>(l.size() - 1);
-    front_time_[owner] = time;
-    mark(owner);
-  }
-  return true;
+  return false;
+}
+
+void EventCalendar::refuse_crossing(double time, std::int32_t particle) const {
+  if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule_crossing: time is NaN");
+  throw std::invalid_argument("EventCalendar::schedule_crossing: particle " + std::to_string(particle) +
+                              " out of range");
 }
 
 void EventCalendar::renew(std::int32_t particle) {
   invalidate(particle);
   const std::size_t list = static_cast<std::size_t>(particle);
-  size_ -= lists_[list].size();
+  size_ -= lists_[list].size() + (slot_[list].time != kEmpty ? 1 : 0);
   lists_[list].clear();
+  slot_[list].time = kEmpty;
+  best_[list] = -1;
   front_[list] = -1;
   front_time_[list] = kEmpty;
   is_dirty_[list] &= static_cast<std::uint8_t>(~kFrontStale);
@@ -116,8 +112,8 @@ std::optional<Event> EventCalendar::peek() {
   for (;;) {
     update_tree();
     const std::int32_t w = tree_[1];
-    if (front_[w] < 0) return std::nullopt;
-    const Event& e = lists_[w][front_[w]];
+    if (front_[w] == -1) return std::nullopt;
+    const Event& e = front_event(w);
     if (!is_stale(e)) return e;
     refresh_front(w);  // drops it and the list's other stale entries
     mark(w);
@@ -126,15 +122,24 @@ std::optional<Event> EventCalendar::peek() {
 
 std::optional<Event> EventCalendar::pop() {
   const auto e = peek();
-  if (!e) return e;
+  if (e) drop_front();
+  return e;
+}
+
+void EventCalendar::drop_front() {
   const std::int32_t w = tree_[1];
+  mark(w);
+  if (front_[w] == kSlot) {  // the list is untouched: its best stands
+    slot_[w].time = kEmpty;
+    --size_;
+    settle_front(w);
+    return;
+  }
   auto& l = lists_[w];
   l[front_[w]] = l.back();
   l.pop_back();
   --size_;
-  mark(w);
   is_dirty_[w] |= kFrontStale;
-  return e;
 }
 
 void EventCalendar::compact() {
@@ -149,6 +154,8 @@ std::vector<Event> EventCalendar::entries() const {
   for (const auto& l : lists_)
     for (const Event& e : l)
       if (!is_stale(e)) all.push_back(e);
+  for (const Event& e : slot_)
+    if (e.time != kEmpty && !is_stale(e)) all.push_back(e);
   std::sort(all.begin(), all.end(), earlier);
   return all;
 }

@@ -12,13 +12,20 @@
 // particle, 14 levels) a scheduled event costs an append, and a processed one a scan of a short
 // list and one leaf-to-root pass of a tree of N leaves.
 //
+// A particle's next cell crossing (the most frequent event) is kept apart from its list, in a slot
+// of one event per particle that every new crossing replaces (`schedule_crossing`): the list's front
+// is the earlier of the two, and a crossing costs neither an append nor a scan of the list.
+//
 // Order: a strict total order on (time, type, a, b, counters), so the sequence of events popped
 // depends only on the set of valid events scheduled, not on the order of scheduling, on which list
 // holds an event, or on the layout: runs are bitwise reproducible. Pair events are stored with a < b.
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace stickslip::bulk::event {
@@ -58,13 +65,60 @@ class EventCalendar {
   // Schedules an event stamped with the current counters of a and b, in a's list. A non-finite
   // time (kNever: no collision predicted) is not scheduled and returns false. NaN times and
   // particle indices out of range throw std::invalid_argument.
-  bool schedule(double time, EventType type, std::int32_t a, std::int32_t b = kNoParticle);
+  bool schedule(double time, EventType type, std::int32_t a, std::int32_t b = kNoParticle) {
+    const std::size_t n = counters_.size();
+    // NaN, ±∞ and particles out of range leave by the out-of-line path (refused or thrown).
+    if (!(std::abs(time) < kNoTime) || (a != kNoParticle && static_cast<std::size_t>(a) >= n) ||
+        (b != kNoParticle && static_cast<std::size_t>(b) >= n))
+      return refuse(time, a, b);
+    const std::size_t owner = list_of(a);
+    if (a != kNoParticle && b != kNoParticle && b < a) std::swap(a, b);
+    Event e{time, type, a, b, 0, 0};
+    if (a != kNoParticle) e.count_a = counters_[static_cast<std::size_t>(a)];
+    if (b != kNoParticle) e.count_b = counters_[static_cast<std::size_t>(b)];
+    auto& l = lists_[owner];
+    l.push_back(e);
+    ++size_;
+    if (is_dirty_[owner] & kFrontStale) return true;  // the front is found again before the next peek
+    if (best_[owner] < 0 || earlier(e, l[best_[owner]])) {
+      best_[owner] = static_cast<std::int32_t>(l.size() - 1);
+      if (front_[owner] == -1 || earlier(e, front_event(static_cast<std::int32_t>(owner)))) {
+        front_[owner] = best_[owner];
+        front_time_[owner] = time;
+        mark(owner);
+      }
+    }
+    return true;
+  }
+  // The particle's next cell crossing, replacing the one in its slot (kNever: none). The same event,
+  // in the same order, as schedule(time, cell_crossing, particle); renew drops it with the list.
+  bool schedule_crossing(double time, std::int32_t particle) {
+    if (std::isnan(time) || static_cast<std::size_t>(particle) >= counters_.size()) refuse_crossing(time, particle);
+    const std::size_t list = static_cast<std::size_t>(particle);
+    Event& slot = slot_[list];
+    const bool had = slot.time != kNoTime;
+    const bool finite = std::isfinite(time);
+    if (finite)
+      slot = Event{time, EventType::cell_crossing, particle, kNoParticle, counters_[list], 0};
+    else
+      slot.time = kNoTime;
+    size_ += static_cast<std::size_t>(finite) - static_cast<std::size_t>(had);
+    if (is_dirty_[list] & kFrontStale) return finite;  // the front is found again before the next peek
+    if (front_[list] == kSlot ||
+        (finite && (front_[list] == -1 || earlier(slot, front_event(static_cast<std::int32_t>(list)))))) {
+      settle_front(list);
+      mark(list);
+    }
+    return finite;
+  }
 
   bool is_stale(const Event& e) const;
   // The next valid event (stale ones on the way are discarded), without removing it.
   std::optional<Event> peek();
   // The next valid event, removed.
   std::optional<Event> pop();
+  // Removes the event the last peek returned (no call in between that changes the calendar).
+  void drop_front();
 
   std::size_t size() const { return size_; }  // scheduled, stale ones included (until dropped)
   void clear();
@@ -80,20 +134,46 @@ class EventCalendar {
   std::size_t list_of(std::int32_t particle) const {
     return particle == kNoParticle ? counters_.size() : static_cast<std::size_t>(particle);
   }
+  static constexpr double kNoTime = std::numeric_limits<double>::infinity();
+  static constexpr std::uint8_t kTreeStale = 1;   // the list's front changed: its leaf-to-root path is out of date
+  static constexpr std::uint8_t kFrontStale = 2;  // an entry was removed from the list: its front is unknown
+  // Why schedule takes no event: a NaN time or a particle out of range throws, ±∞ returns false.
+  bool refuse(double time, std::int32_t a, std::int32_t b) const;
+  static constexpr std::int32_t kSlot = -2;  // front_: the crossing slot holds the front
+  const Event& front_event(std::int32_t x) const { return front_[x] == kSlot ? slot_[x] : lists_[x][front_[x]]; }
   bool before(std::int32_t x, std::int32_t y) const {  // list x's front before list y's
     const double tx = front_time_[x], ty = front_time_[y];
     if (tx != ty) return tx < ty;
-    if (front_[x] < 0 || front_[y] < 0) return front_[y] < 0 && front_[x] >= 0;
-    return earlier(lists_[x][front_[x]], lists_[y][front_[y]]);
+    if (front_[x] == -1 || front_[y] == -1) return front_[y] == -1 && front_[x] != -1;
+    return earlier(front_event(x), front_event(y));
   }
   void refresh_front(std::size_t list);  // drops the list's stale entries, finds its earliest
-  void mark(std::size_t list);           // its front changed: the tree is updated before the next peek
+  // The front: the earlier of the list's best and the slot.
+  void settle_front(std::size_t list) {
+    const std::int32_t best = best_[list];
+    const Event& slot = slot_[list];
+    if (slot.time != kNoTime && (best < 0 || earlier(slot, lists_[list][best]))) {
+      front_[list] = kSlot;
+      front_time_[list] = slot.time;
+    } else {
+      front_[list] = best;
+      front_time_[list] = best < 0 ? kNoTime : lists_[list][best].time;
+    }
+  }
+  // The list's front changed: the tree is updated before the next peek.
+  void mark(std::size_t list) {
+    if (!is_dirty_[list]) dirty_.push_back(static_cast<std::int32_t>(list));
+    is_dirty_[list] |= kTreeStale;
+  }
+  [[noreturn]] void refuse_crossing(double time, std::int32_t particle) const;
   void update_tree();
   void rebuild_tree();
 
   std::vector<std::uint64_t> counters_;
   std::vector<std::vector<Event>> lists_;  // per particle, plus one for particle-less events
-  std::vector<std::int32_t> front_;        // index of each list's earliest entry, −1 if empty
+  std::vector<Event> slot_;                // per list, the next crossing (time ∞: none)
+  std::vector<std::int32_t> best_;         // index of each list's earliest entry, −1 if empty
+  std::vector<std::int32_t> front_;        // best_, or kSlot when the slot is earlier, −1 if both empty
   std::vector<double> front_time_;         // its time (kNever if empty)
   std::vector<std::int32_t> tree_;         // tournament tree: node k holds the winning list of its leaves
   std::vector<std::int32_t> dirty_;        // lists whose front changed since the last tree update
