@@ -149,8 +149,8 @@ def save(fig, path):
 # ---------------------------------------------------------------------------------------------
 def fig3(runs, out, tables):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
-    lines = ["| panel | abscissa | points | slope of U_0²/T_o over abscissa < 1 (eqs. 4–5: π/√2 = 2.221) | "
-             "U_0²/T_o over theory, range |", "|---|---|---|---|---|"]
+    lines = ["| sweep | abscissa | points | slope of U_0²/T_o over abscissa < 1 (eqs. 4–5: π/√2 = 2.221) | "
+             "U_0²/T_o over the theory's |", "|---|---|---|---|---|"]
     for ax, (name, kind, label) in zip(axes, [
             ("fig3_smooth", "smooth", "Nd²(1 − e_n²)"),
             ("fig3_rough", "rough", "Nd²[(1 − e_n²) + (1 − β²)]"),
@@ -182,6 +182,21 @@ def fig3(runs, out, tables):
         ratios = [y / (math.pi / math.sqrt(2) * x) for x, y in zip(xs, ys) if x > 0]
         lines.append(f"| {name} | {label} | {len(xs)} | {fmt(slope)} | "
                      f"{fmt(min(ratios)) if ratios else '—'} – {fmt(max(ratios)) if ratios else '—'} |")
+        # Per number density: the measured U_0^2/T_o over the theory's, and the bed height.
+        for nd2 in sorted({get(r, "number_density") for r in rows if get(r, "number_density") is not None}):
+            sub = [r for r in rows if close(get(r, "number_density"), nd2)]
+            rat = []
+            for r in sub:
+                y, _ = u0_sq_over_to(r)
+                x = dissipation(r, kind)
+                if y is not None and x > 0:
+                    rat.append((y / (math.pi / math.sqrt(2) * x), r))
+            if rat:
+                detail = ", ".join(
+                    f"{fmt(q, digits=2)} (" + ", ".join(
+                        f"{k.split('.')[-1]} {get(r, k):g}" for k in ("law.mu", "law.e_n", "law.kappa") if get(r, k) is not None)
+                    + ")" for q, r in rat)
+                lines.append(f"| | Nd² = {nd2:g} | {len(rat)} | | {detail} |")
     fig.tight_layout()
     save(fig, os.path.join(out, "fig3.png"))
     tables["fig3"] = "\n".join(lines)
@@ -235,7 +250,7 @@ def fig4(runs, out, tables):
     for (mu, m1, e1), (_, m4, e4) in zip(curves[1.0], curves[4.0]):
         d = (m1 - m4) / math.hypot(e1, e4) if None not in (m1, m4, e1, e4) else None
         lines.append(f"| {mu} | {fmt(m1, e1)} | {fmt(m4, e4)} | {fmt(d, digits=2)} |")
-    log_axes(ax, y=False)
+    log_axes(ax)
     ax.set_xlabel("μ")
     ax.set_ylabel("K (mean over U_0²)")
     ax.set_title("(b) K against μ for Nd² = 1, 4 (κ = 2/7, e_n = 0.95)")
@@ -318,9 +333,9 @@ def fig5(runs, out, tables):
                 continue
             for ax, (key, title) in zip(axes, keys):
                 fmt_ = "*k" if ls == "*" else "o" + ls
+                style = {"ms": 8} if ls == "*" else {"ms": 4, "color": kappa_color(kappa)}
                 ax.plot([get(r, "law.mu") for r in sub], [get(r, key) for r in sub], fmt_,
-                        color=None if ls == "*" else kappa_color(kappa), ms=8 if ls == "*" else 4,
-                        label=f"κ = {KAPPA_NAMES[kappa]}, {label}")
+                        label=f"κ = {KAPPA_NAMES[kappa]}, {label}", **style)
                 ax.set_title(title, fontsize=9)
             for r in sub:
                 lines.append(f"| {label} | {KAPPA_NAMES[kappa]} | {get(r, 'law.mu'):g} | "
@@ -388,10 +403,16 @@ def text_numbers(runs, tables):
             if r and get(r[0], "T_Ro_over_T_o"):
                 lines.append(f"| T_o/T_R,o, κ = {KAPPA_NAMES[kappa]}, μ = {mu} | {label} | "
                              f"{fmt(1 / get(r[0], 'T_Ro_over_T_o'))} |")
-    wall = os.path.join(runs, "fig4d_wall_seconds")
-    if os.path.exists(wall):
-        lines.append(f"| wall time of the Fig. 4d sweeps (4 sweeps, 180 points) | this machine, 2 cores | "
-                     f"{open(wall).read().strip()} s |")
+    # The cost of the Fig. 4d sweeps: the points' own wall times (each point ran on one thread; the
+    # sweeps ran two points at a time on this machine's two cores).
+    total = 0.0
+    for name in ("fig4d_reference", "fig4d_paper_dt100", "fig4d_paper_dt10", "fig4d_soft"):
+        rows = read_sweep(runs, name) or []
+        seconds = sum(get(r, "wall_seconds", 0.0) for r in rows)
+        total += seconds
+        lines.append(f"| Fig. 4d: {name}, sum of the points' wall times ({len(rows)} points) | this machine | "
+                     f"{seconds:.0f} s |")
+    lines.append(f"| Fig. 4d, all four sweeps: sum of the points' wall times / 2 cores | this machine | {total / 2:.0f} s |")
     tables["text"] = "\n".join(lines)
 
 
@@ -408,6 +429,51 @@ def steady(runs, tables):
                          f"{fmt(get(r, 'K_number_weighted'), get(r, 'K_number_weighted_stderr'))} | "
                          f"{fmt(get(r, 'T_o_fit'), get(r, 'T_o_fit_stderr'))} | {fmt(get(r, 'U0_sq_over_T_o_fit'))} |")
     tables["steady"] = "\n".join(lines)
+
+
+def point_dirs(runs, name):
+    """(row of sweep.csv, the point's directory) for every point of a sweep."""
+    rows = read_sweep(runs, name) or []
+    index = os.path.join(runs, name, "sweep.json")
+    if not os.path.exists(index):
+        return []
+    with open(index) as f:
+        points = json.load(f).get("points", [])
+    return [(r, os.path.join(runs, name, p["dir"])) for r, p in zip(rows, points)]
+
+
+def balance(runs, tables):
+    """The steady state of the rotational energy, eq. (2) summed over a run's contacts: the spin
+    energy a contact gives, (eta_2^2/I)|r x G|^2 = dE_t (1 + beta)/((1 + I)(1 - beta)) for a pair,
+    must on average be taken back by the signed exchange term eta_2 omega.(r x G), so
+    <E_exch> >= <gain>: Theta of the means is bounded below by <gain>/<dE_t>."""
+    lines = ["| κ | μ | Σ ΔE_rot / Σ \|ΔE_rot\| (all contacts) | ⟨E_exch⟩/⟨ΔE_t⟩ | bound ⟨gain⟩/⟨ΔE_t⟩ | "
+             "Q2(E_exch)/Q2(ΔE_t) | pair contacts |", "|---|---|---|---|---|---|---|"]
+    for r, d in point_dirs(runs, "fig4d_reference"):
+        if not close(get(r, "law.e_n"), 0.95) or not any(close(get(r, "law.kappa"), k) for k in (0.2857142857142857, 0.75)):
+            continue
+        path = os.path.join(d, "contacts.csv")
+        if not os.path.exists(path):
+            continue
+        rot = rot_abs = ex = dt = gain = 0.0
+        n = 0
+        with open(path) as f:
+            for c in csv.DictReader(line for line in f if not line.startswith("#")):
+                drot = float(c["delta_E_rot"])
+                rot += drot
+                rot_abs += abs(drot)
+                if c["kind"] != "pair" or c["binary"] != "1":
+                    continue
+                beta, t = float(c["beta"]), float(c["delta_E_tangential"])
+                n += 1
+                ex += float(c["E_exch"])
+                dt += t
+                if beta < 1:
+                    gain += t * (1 + beta) / ((1 + I_HAT) * (1 - beta))
+        if n and dt > 0:
+            lines.append(f"| {kappa_name(get(r, 'law.kappa'))} | {get(r, 'law.mu'):g} | {fmt(rot / rot_abs, digits=2)} | "
+                         f"{fmt(ex / dt)} | {fmt(gain / dt)} | {fmt(get(r, 'theta_Q2_ratio_tangential'))} | {n} |")
+    tables["balance"] = "\n".join(lines)
 
 
 def fill(paper, tables):
@@ -437,6 +503,7 @@ def main():
     regimes(runs, out, tables)
     text_numbers(runs, tables)
     steady(runs, tables)
+    balance(runs, tables)
     fill(paper, tables)
     return 0
 

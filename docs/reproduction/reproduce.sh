@@ -64,22 +64,19 @@ sweep fig4b "${event_long[@]}" --vary law.mu=$mus --vary number_density=1,4 --va
 # Fig. 4c: K(t) from four initial K_o at mu = 0.01: K over [T, T + 2] after T unsampled units.
 kt_stages='[{"name":"equilibrate","duration":0,"steps_per_tc":10,"sample":false},{"name":"sample","duration":2,"steps_per_tc":100,"sample":true}]'
 sweep fig4c --set engine=event --set "stages=$kt_stages" --set law.mu=0.01 \
-  --vary stages.0.duration=0,2,5,10,20,50,100,200 --vary initial_energy_ratio=0.1,1,10,100
+  --vary stages.0.duration=0,2,5,10,20,50,100,200,500 --vary initial_energy_ratio=0.1,1,10,100
 # Fig. 4d: K against mu for kappa = 2/7, 0.67, 3/4, 0.95 at e_n = 0.95 and 1: the dt -> 0 limit
 # (exact map), the verlet map at the paper's t_c/10 and t_c/100, and soft-DEM spot checks.
-fig4d_start=$(date +%s)
 sweep fig4d_reference "${event_long[@]}" --vary law.mu=$mus --vary law.kappa=$k27,0.67,0.75,0.95 --vary law.e_n=0.95,1
 sweep fig4d_paper_dt10 "${event_long[@]}" "${paper_dt[@]}" --set event_map_steps_per_tc=10 \
   --vary law.mu=$mus --vary law.kappa=$k27,0.67,0.75,0.95 --vary law.e_n=0.95,1
 sweep fig4d_paper_dt100 "${event_long[@]}" "${paper_dt[@]}" --set event_map_steps_per_tc=100 \
   --vary law.mu=$mus --vary law.kappa=$k27,0.67,0.75,0.95 --vary law.e_n=0.95,1
-# The soft DEM at the paper's steps (t_c of the wall): 200 units at t_c/10, 5 sampled at t_c/100.
-soft_stages='[{"name":"equilibrate","duration":200,"steps_per_tc":10,"sample":false},{"name":"sample","duration":5,"steps_per_tc":100,"sample":true}]'
+# The soft DEM at the paper's steps (t_c of the wall): 100 units at t_c/10 (steady for mu >= 0.1 at
+# e_n = 0.95), 5 sampled at t_c/100; ~3 CPU minutes per point.
+soft_stages='[{"name":"equilibrate","duration":100,"steps_per_tc":10,"sample":false},{"name":"sample","duration":5,"steps_per_tc":100,"sample":true}]'
 sweep fig4d_soft --set engine=soft --set tc_contact=wall --set "stages=$soft_stages" \
-  --vary law.mu=0.1,1,10 --vary law.kappa=$k27,0.75 --vary law.e_n=0.95,1
-fig4d_end=$(date +%s)
-echo "reproduce.sh: Fig. 4d sweeps took $((fig4d_end - fig4d_start)) s; all sweeps $((fig4d_end - start)) s" >&2
-echo "$((fig4d_end - fig4d_start))" > "$out/fig4d_wall_seconds"
+  --vary law.mu=0.1,1,10 --vary law.kappa=$k27,0.75 --vary law.e_n=0.95
 # The first python3 with matplotlib (the one on PATH, then Debian's, where python3-matplotlib is).
 for python in python3 /usr/bin/python3; do
   if "$python" -c "import matplotlib" 2>/dev/null; then
