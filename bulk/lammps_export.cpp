@@ -196,6 +196,9 @@ void export_lammps(const std::string& path, const Bed& bed, const RunInfo& info,
     << "variable every index 1\n"
     << "variable thermo index 100000\n"
     << "units lj\natom_style sphere\ndimension 3\nboundary p p f\ncomm_modify vel yes\n"
+    // MPI ranks split the base only: the bed is a thin layer at the bottom of a tall box, and
+    // LAMMPS's default would cut the longest side, z, leaving one rank with every particle.
+    << "processors * * 1\n"
     << "read_data " << data_name << "\n";
   if (window) {
     // pair zero reaches near_gap beyond contact, so that compute coord/atom may look that far.

@@ -375,6 +375,9 @@ TEST(LammpsLoop, ATinySceneRunByLammpsIsAnalysedLikeTheBed) {
   };
   const auto exported = run_stickslip(with({"--export-lammps", "in.bed", "--lammps-contact-window", "5"}), w);
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  // MPI ranks split the base, not the tall z side (one rank would hold the whole bed).
+  const std::string deck = stickslip::testing::slurp(w / "in.bed");
+  EXPECT_LT(deck.find("\nprocessors * * 1\n"), deck.find("\nread_data "));
   ASSERT_EQ(run_program({lmp, "-in", "in.bed", "-log", "lammps.log", "-screen", "none"}, w), 0)
       << stickslip::testing::slurp(w / "lammps.log");
   const auto analysed = run_stickslip({"analyze", "--lammps", ".", "--out", "lammps", "--no-plots"}, w);
