@@ -43,18 +43,33 @@ inline fs::path fresh_test_dir() {
   return dir;
 }
 
-// A running `stickslip ARGS...` in `cwd`; stdout and stderr go to files there (tag in their names).
+// A running `stickslip ARGS...` (or another program) in `cwd`; stdout and stderr go to files there
+// (tag in their names).
 class Process {
  public:
   // `program`: what runs `stickslip ARGS...` (empty: the executable itself; e.g. mpirun ... stickslip).
   Process(const std::vector<std::string>& args, const fs::path& cwd, const std::string& tag = "cli",
           const std::vector<std::string>& program = {})
-      : out_file_(cwd / ("." + tag + "_stdout")), err_file_(cwd / ("." + tag + "_stderr")) {
+      : Process(stickslip_command(args, program), cwd, tag, Verbatim{}) {}
+  // Another program, `command` exactly as given (command[0] its path), e.g. LAMMPS's lmp.
+  static CliResult run_program(const std::vector<std::string>& command, const fs::path& cwd,
+                               const std::string& tag = "program") {
+    return Process(command, cwd, tag, Verbatim{}).wait();
+  }
+
+ private:
+  struct Verbatim {};
+  static std::vector<std::string> stickslip_command(const std::vector<std::string>& args,
+                                                    const std::vector<std::string>& program) {
     std::vector<std::string> all = program;
     all.push_back(STICKSLIP_BINARY);
     all.insert(all.end(), args.begin(), args.end());
+    return all;
+  }
+  Process(std::vector<std::string> command, const fs::path& cwd, const std::string& tag, Verbatim)
+      : out_file_(cwd / ("." + tag + "_stdout")), err_file_(cwd / ("." + tag + "_stderr")) {
     std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
+    for (auto& a : command) argv.push_back(a.data());
     argv.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -65,6 +80,8 @@ class Process {
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) pid_ = -1;
   }
+
+ public:
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
   ~Process() {

@@ -339,25 +339,6 @@ std::string find_lmp() {
   return "";
 }
 
-// Runs an argument vector in `cwd` (no shell); the exit code.
-int run_program(std::vector<std::string> args, const fs::path& cwd) {
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 // The README's loop on a tiny scene: export -> lmp -> analyze, against `stickslip bed` on the
 // same scene from the same state. The stages differ in dt, so the deck re-phases its wall.
 TEST(LammpsLoop, ATinySceneRunByLammpsIsAnalysedLikeTheBed) {
@@ -378,7 +359,7 @@ TEST(LammpsLoop, ATinySceneRunByLammpsIsAnalysedLikeTheBed) {
   // MPI ranks split the base, not the tall z side (one rank would hold the whole bed).
   const std::string deck = stickslip::testing::slurp(w / "in.bed");
   EXPECT_LT(deck.find("\nprocessors * * 1\n"), deck.find("\nread_data "));
-  ASSERT_EQ(run_program({lmp, "-in", "in.bed", "-log", "lammps.log", "-screen", "none"}, w), 0)
+  ASSERT_EQ(Process::run_program({lmp, "-in", "in.bed", "-log", "lammps.log", "-screen", "none"}, w).exit_code, 0)
       << stickslip::testing::slurp(w / "lammps.log");
   const auto analysed = run_stickslip({"analyze", "--lammps", ".", "--out", "lammps", "--no-plots"}, w);
   ASSERT_EQ(analysed.exit_code, 0) << analysed.err;
