@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "app/bed_run.hpp"
 #include "app/commands.hpp"
 #include "bulk/lammps.hpp"
 #include "bulk/output.hpp"

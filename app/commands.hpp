@@ -70,9 +70,6 @@ struct AnalyzeOptions {
 Subcommand add_analyze(CLI::App& app);
 int run_analyze(const Provenance& inv, const AnalyzeOptions& options);
 
-// The command line with the repository's absolute prefix removed (bed_command.cpp).
-std::string relative_to_repository(std::string command);
-
 // `stickslip sweep`: the cartesian product of --vary lists over a scene, each point a `bed` run
 // (sweep_command.cpp; README "Sweeps").
 struct SweepOptions {

@@ -367,6 +367,7 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
   std::vector<VaryList> vary;
   json base_scene;
   fs::path dir;
+  json record;  // DIR/sweep.json of a restart
   if (o.jobs && *o.jobs < 1) throw ParameterError("--jobs", std::to_string(*o.jobs), "at least 1");
   if (o.restart_dir) {
     if (o.restart_dir->empty()) throw ParameterError("--restart", "\"\"", "a sweep directory");
@@ -375,7 +376,6 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
                            "alone: a restart continues the sweep recorded in DIR/sweep.json (no --scene, --set, "
                            "--vary, --out or --force)");
     dir = *o.restart_dir;
-    json record;
     try {
       record = json::parse(files::read_file(dir / "sweep.json"));
       base_scene = record.at("base_scene");
@@ -404,7 +404,6 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
   }
   const std::vector<Point> points = make_points(base_scene, vary);
   if (o.restart_dir) {
-    const json record = json::parse(files::read_file(dir / "sweep.json"));
     const auto& ids = record.at("points");
     bool same = ids.size() == points.size();
     for (std::size_t i = 0; same && i < points.size(); ++i) same = ids[i].at("id") == points[i].id;
