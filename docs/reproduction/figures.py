@@ -9,6 +9,7 @@ between `<!-- table:NAME -->` and `<!-- /table:NAME -->` by the table NAME compu
 number of those tables is computed from the sweeps; nothing is typed in by hand.
 """
 import csv
+import functools
 import json
 import math
 import os
@@ -35,7 +36,10 @@ def value(text):
         return text
 
 
+@functools.lru_cache(maxsize=None)
 def read_sweep(runs, name):
+    """The rows of RUNS/NAME/sweep.csv (None if the sweep has not run), read once; each row also
+    holds its point's directory ("_dir") and the objects of its summary.json."""
     path = os.path.join(runs, name, "sweep.csv")
     if not os.path.exists(path):
         return None
@@ -49,7 +53,8 @@ def read_sweep(runs, name):
         with open(index) as f:
             points = json.load(f).get("points", [])
         for row, point in zip(rows, points):
-            summary = os.path.join(runs, name, point["dir"], "summary.json")
+            row["_dir"] = os.path.join(runs, name, point["dir"])
+            summary = os.path.join(row["_dir"], "summary.json")
             if os.path.exists(summary):
                 with open(summary) as f:
                     for k, v in json.load(f).items():
@@ -431,17 +436,6 @@ def steady(runs, tables):
     tables["steady"] = "\n".join(lines)
 
 
-def point_dirs(runs, name):
-    """(row of sweep.csv, the point's directory) for every point of a sweep."""
-    rows = read_sweep(runs, name) or []
-    index = os.path.join(runs, name, "sweep.json")
-    if not os.path.exists(index):
-        return []
-    with open(index) as f:
-        points = json.load(f).get("points", [])
-    return [(r, os.path.join(runs, name, p["dir"])) for r, p in zip(rows, points)]
-
-
 def balance(runs, tables):
     """The steady state of the rotational energy, eq. (2) summed over a run's contacts: the spin
     energy a contact gives, (eta_2^2/I)|r x G|^2 = dE_t (1 + beta)/((1 + I)(1 - beta)) for a pair,
@@ -449,7 +443,10 @@ def balance(runs, tables):
     <E_exch> >= <gain>: Theta of the means is bounded below by <gain>/<dE_t>."""
     lines = ["| κ | μ | Σ ΔE_rot / Σ \|ΔE_rot\| (all contacts) | ⟨E_exch⟩/⟨ΔE_t⟩ | bound ⟨gain⟩/⟨ΔE_t⟩ | "
              "Q2(E_exch)/Q2(ΔE_t) | pair contacts |", "|---|---|---|---|---|---|---|"]
-    for r, d in point_dirs(runs, "fig4d_reference"):
+    for r in read_sweep(runs, "fig4d_reference") or []:
+        d = get(r, "_dir")
+        if d is None:
+            continue
         if not close(get(r, "law.e_n"), 0.95) or not any(close(get(r, "law.kappa"), k) for k in (0.2857142857142857, 0.75)):
             continue
         path = os.path.join(d, "contacts.csv")
