@@ -155,7 +155,7 @@ def save(fig, path):
 def fig3(runs, out, tables):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     lines = ["| sweep | abscissa | points | slope of U_0²/T_o over abscissa < 1 (eqs. 4–5: π/√2 = 2.221) | "
-             "U_0²/T_o over the theory's |", "|---|---|---|---|---|"]
+             "U_0²/T_o over the theory's (± from T_o_fit's block error) |", "|---|---|---|---|---|"]
     for ax, (name, kind, label) in zip(axes, [
             ("fig3_smooth", "smooth", "Nd²(1 − e_n²)"),
             ("fig3_rough", "rough", "Nd²[(1 − e_n²) + (1 − β²)]"),
@@ -192,15 +192,16 @@ def fig3(runs, out, tables):
             sub = [r for r in rows if close(get(r, "number_density"), nd2)]
             rat = []
             for r in sub:
-                y, _ = u0_sq_over_to(r)
+                y, e = u0_sq_over_to(r)
                 x = dissipation(r, kind)
                 if y is not None and x > 0:
-                    rat.append((y / (math.pi / math.sqrt(2) * x), r))
+                    theory = math.pi / math.sqrt(2) * x
+                    rat.append((y / theory, e / theory, r))
             if rat:
                 detail = ", ".join(
-                    f"{fmt(q, digits=2)} (" + ", ".join(
+                    f"{fmt(q, qe, digits=2)} (" + ", ".join(
                         f"{k.split('.')[-1]} {get(r, k):g}" for k in ("law.mu", "law.e_n", "law.kappa") if get(r, k) is not None)
-                    + ")" for q, r in rat)
+                    + ")" for q, qe, r in rat)
                 lines.append(f"| | Nd² = {nd2:g} | {len(rat)} | | {detail} |")
     fig.tight_layout()
     save(fig, os.path.join(out, "fig3.png"))
@@ -408,6 +409,9 @@ def text_numbers(runs, tables):
             if r and get(r[0], "T_Ro_over_T_o"):
                 lines.append(f"| T_o/T_R,o, κ = {KAPPA_NAMES[kappa]}, μ = {mu} | {label} | "
                              f"{fmt(1 / get(r[0], 'T_Ro_over_T_o'))} |")
+    for r in read_sweep(runs, "gamma_t_half") or []:
+        lines.append(f"| K, κ = {kappa_name(get(r, 'law.kappa'))}, μ = 10, e_n = 0.95, γ_t = γ_n/2 | exact map | "
+                     f"{fmt(*k_err(r))} |")
     # The cost of the Fig. 4d sweeps: the points' own wall times (each point ran on one thread; the
     # sweeps ran two points at a time on this machine's two cores).
     total = 0.0

@@ -72,6 +72,9 @@ sweep fig4d_paper_dt10 "${event_long[@]}" "${paper_dt[@]}" --set event_map_steps
   --vary law.mu=$mus --vary law.kappa=$k27,0.67,0.75,0.95 --vary law.e_n=0.95,1
 sweep fig4d_paper_dt100 "${event_long[@]}" "${paper_dt[@]}" --set event_map_steps_per_tc=100 \
   --vary law.mu=$mus --vary law.kappa=$k27,0.67,0.75,0.95 --vary law.e_n=0.95,1
+# LAMMPS's default tangential damping (gamma_t = gamma_n/2), which the paper does not mention, for
+# its kappa = 0.67 and 0.95 values of K.
+sweep gamma_t_half "${event_long[@]}" --set law.mu=10 --set law.gamma_t_ratio=0.5 --vary law.kappa=0.67,0.95
 # The soft DEM at the paper's steps (t_c of the wall): 100 units at t_c/10 (steady for mu >= 0.1 at
 # e_n = 0.95), 5 sampled at t_c/100; ~3 CPU minutes per point.
 soft_stages='[{"name":"equilibrate","duration":100,"steps_per_tc":10,"sample":false},{"name":"sample","duration":5,"steps_per_tc":100,"sample":true}]'
