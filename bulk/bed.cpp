@@ -40,6 +40,12 @@ Vec3 Bed::momentum() const {
   return p;
 }
 
+const Sampler& Bed::sampler() const {
+  sampler_view_ = sampler_;
+  engine_->add_pending(sampler_view_);
+  return sampler_view_;
+}
+
 void Bed::continue_with(EngineKind kind) {
   if (kind == scene_.engine) return;
   const StageGrid g = engine_->grid(clock_.stage);
@@ -48,6 +54,7 @@ void Bed::continue_with(EngineKind kind) {
                                   "a change of engine at the end of a stage (stop the run with --stop-at at a "
                                   "stage's end, then restart with --set engine=...)");
   const Particles now = engine_->particles(clock_);
+  engine_->add_pending(sampler_);  // the next engine starts with nothing held back
   engine_->end_stage();
   clock_.stage_start_time += static_cast<double>(g.quanta) * g.quantum;
   clock_.time = clock_.stage_start_time;
@@ -136,12 +143,14 @@ bool Bed::run(const std::function<void(const Bed&)>& on_checkpoint,
     if (std::isfinite(clock_.next_checkpoint)) chunk = std::min(chunk, quanta_until(clock_.next_checkpoint));
     if (stop_at_time > 0) chunk = std::min(chunk, quanta_until(stop_at_time));
     engine_->advance(chunk, clock_, log_, stage.sample);
-    check_state();
-    if (stage.sample && clock_.step_in_stage % every == 0 && sampler_.samples < planned_samples_total) {
-      const Particles& p = engine_->particles(clock_);
-      sampler_.add(p.position, p.velocity, p.spin, wall_z(), scene_.velocity_unit(), scene_.law.diameter);
-    }
-    if (clock_.time >= clock_.next_checkpoint - 1e-12 * std::max(1.0, clock_.time)) {
+    const bool checkpoint_due = clock_.time >= clock_.next_checkpoint - 1e-12 * std::max(1.0, clock_.time);
+    const bool stop_due = stop_at_time > 0 && clock_.time >= stop_at_time - 1e-12 * std::max(1.0, stop_at_time);
+    if (g.check_every <= 1 || clock_.step_in_stage % g.check_every == 0 || clock_.step_in_stage >= g.quanta ||
+        checkpoint_due || stop_due)
+      check_state();
+    if (stage.sample && clock_.step_in_stage % every == 0 && sampler_.samples < planned_samples_total)
+      engine_->sample(sampler_, clock_, wall_z(), scene_.velocity_unit(), scene_.law.diameter);
+    if (checkpoint_due) {
       clock_.next_checkpoint += scene_.checkpoint_interval;
       if (on_checkpoint) on_checkpoint(*this);
     }
@@ -151,7 +160,7 @@ bool Bed::run(const std::function<void(const Bed&)>& on_checkpoint,
       on_progress({clock_.time, total_time, clock_.stage, clock_.total_steps, planned,
                    clock_.total_steps - steps_at_start, std::chrono::duration<double>(now - t0).count()});
     }
-    if (stop_at_time > 0 && clock_.time >= stop_at_time - 1e-12 * std::max(1.0, stop_at_time)) return false;
+    if (stop_due) return false;
   }
   return true;
 }

@@ -71,7 +71,8 @@ class Bed {
   double total_energy() const { return engine_->total_energy(clock_); }
   Vec3 momentum() const;
 
-  const Sampler& sampler() const { return sampler_; }
+  // The samples so far, with what the engine holds back (Engine::add_pending).
+  const Sampler& sampler() const;
   const ContactLog& contact_log() const { return log_; }
   const std::vector<ContactRecord>& contact_records() const { return log_.records; }
   long contacts_ended() const { return log_.ended; }
@@ -87,6 +88,7 @@ class Bed {
   std::unique_ptr<Engine> engine_;
   RunClock clock_;
   Sampler sampler_;
+  mutable Sampler sampler_view_;  // sampler(): sampler_ plus the engine's pending samples
   ContactLog log_;
 };
 

@@ -21,8 +21,9 @@ namespace {
 using namespace checkpoint_io;
 
 constexpr char kMagic[8] = {'S', 'T', 'S', 'L', 'B', 'E', 'D', '\0'};
-// 3: contact records carry delta_E_tangential; the event engine's cells (x, y, z) and canonical calendar
-constexpr std::uint32_t kFormatVersion = 3;
+// 3: contact records carry delta_E_tangential; the event engine's cells (x, y, z) and canonical calendar.
+// 4: the event engine's held-back samples (runs per particle and bin).
+constexpr std::uint32_t kFormatVersion = 4;
 
 void put_clock(Writer& w, const RunClock& c) {
   w.put<std::int32_t>(c.stage);

@@ -20,6 +20,8 @@
 
 namespace stickslip::bulk {
 
+struct Sampler;  // bulk/sampler.hpp
+
 // The dynamics has blown up (a non-finite state, unbounded energy, an impossible overlap): the
 // message names the time, the particle and the likely cause. The run stops; nothing of the
 // blown-up state is written.
@@ -41,12 +43,14 @@ struct RunClock {
 };
 
 // The time grid of one stage: it lasts `quanta` quanta of `quantum`, samples every
-// `sample_every` quanta, and is advanced at most `max_chunk` quanta per call.
+// `sample_every` quanta, and is advanced at most `max_chunk` quanta per call. The state is checked
+// for a blow-up after every `check_every` quanta (and at the stage's end, checkpoints and stops).
 struct StageGrid {
   double quantum = 0.0;
   long quanta = 0;
   long sample_every = 1;
   long max_chunk = 1;
+  long check_every = 1;
 };
 
 class Engine {
@@ -67,6 +71,12 @@ class Engine {
   virtual void end_stage() = 0;
   // The state at clock.time.
   virtual const Particles& particles(const RunClock& clock) const = 0;
+  // Adds the state at clock.time to `sampler` as one sample (z from the wall at z_wall, velocities
+  // in u0, Ω = dω/(2u0)): by default Sampler::add of particles(clock). An engine may hold back part
+  // of the sums (add_pending) as long as what it holds is part of its checkpointed state.
+  virtual void sample(Sampler& sampler, const RunClock& clock, double z_wall, double u0, double diameter);
+  // Adds to `sampler` what sample() has held back; nothing by default.
+  virtual void add_pending(Sampler& /*sampler*/) const {}
   // Kinetic + rotational + gravitational (+ elastic, for soft contacts) energy at clock.time.
   virtual double total_energy(const RunClock& clock) const = 0;
   // The engine's own state, for checkpoints (the run writes the clock, log and sampler).

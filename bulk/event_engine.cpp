@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bulk/sampler.hpp"
 #include "collision/outcome.hpp"
 #include "stickslip/version.hpp"
 
@@ -39,18 +40,27 @@ EventEngine::EventEngine(const Scene& scene, const Particles* initial)
   radius_ = 0.5 * scene_.law.diameter;
   tc_pair_ = contact::timescales(scene_.law, ContactKind::pair).contact_duration(scene_.law.end_rule);
   tc_wall_ = contact::timescales(scene_.law, ContactKind::wall).contact_duration(scene_.law.end_rule);
-  columns_ = static_cast<int>(std::floor(scene_.base_length / scene_.law.diameter));
+  const CellGrid cells = cells_of(scene_);
+  columns_ = cells.columns;
   column_width_ = scene_.base_length / columns_;
+  layers_ = cells.layers;
+  layer_height_ = scene_.law.diameter;
+  inv_u0_ = 1.0 / scene_.velocity_unit();  // as Sampler::add takes them
+  spin_scale_ = 0.5 * scene_.law.diameter / scene_.velocity_unit();
+  if (initial) start(*initial);
+}
+
+EventEngine::CellGrid EventEngine::cells_of(const Scene& scene) {
+  const double d = scene.law.diameter;
+  CellGrid c;
+  c.columns = std::max(1, static_cast<int>(std::floor(scene.base_length / d)));
   // Layers of height h = d (the smallest that keeps partners in neighbouring cells) up to the
   // height that holds the bed: 64 d, or 16 times the height of the bed packed into layers
   // (N d³/L²) for deeper beds, and never above the lid; one open-ended layer above.
-  const double d = scene_.law.diameter;
-  layer_height_ = d;
-  const double packed = static_cast<double>(scene_.particle_count()) * d * d * d /
-                        (scene_.base_length * scene_.base_length);
-  const double layered = std::min(scene_.top_wall_height, std::max(64.0 * d, 16.0 * packed));
-  layers_ = std::max(1, static_cast<int>(std::ceil(layered / layer_height_)));
-  if (initial) start(*initial);
+  const double packed = static_cast<double>(scene.particle_count()) * d * d * d / (scene.base_length * scene.base_length);
+  const double layered = std::min(scene.top_wall_height, std::max(64.0 * d, 16.0 * packed));
+  c.layers = std::max(1, static_cast<int>(std::ceil(layered / d)));
+  return c;
 }
 
 void EventEngine::start(const Particles& initial) {
@@ -68,6 +78,13 @@ void EventEngine::start(const Particles& initial) {
   previous_.assign(n_, -1);
   head_.assign(static_cast<std::size_t>(columns_) * columns_ * layers_, -1);
   calendar_ = event::EventCalendar(static_cast<std::size_t>(n_));
+  run_bin_.assign(n_, -1);
+  run_count_.assign(n_, 0);
+  run_vz_.assign(n_, 0.0);
+  run_vz2_.assign(n_, 0.0);
+  spill_.clear();
+  spill_totals_[0] = spill_totals_[1] = spill_totals_[2] = 0.0;
+  run_block_ = -1;
   const double L = scene_.base_length;
   for (int i = 0; i < n_; ++i) {
     flight_[i].r.x -= L * std::floor(flight_[i].r.x / L);
@@ -279,6 +296,8 @@ void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactL
     const collision::BodyState post =
         collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::pair,
                                    scene_.law.mass, d);
+    end_run(i);
+    end_run(j);
     flight_[i].v = post.v_i;
     flight_[j].v = post.v_j;
     spins()[i] = post.omega_i;
@@ -307,6 +326,7 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
     const collision::BodyState post =
         collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::wall,
                                    scene_.law.mass, scene_.law.diameter);
+    end_run(i);
     flight_[i].v = post.v_i + v_wall;
     spins()[i] = post.omega_i;
     last_collision_[i] = now;
@@ -389,6 +409,7 @@ StageGrid EventEngine::grid(int stage) const {
   g.quantum = g.quanta > 0 ? st.duration / static_cast<double>(g.quanta) : scene_.sample_interval;
   g.sample_every = 1;
   g.max_chunk = std::max(1L, std::lround(1.0 / g.quantum));  // about one time unit
+  g.check_every = g.max_chunk;  // hard spheres have no step to blow up: a check per time unit finds a bug
   return g;
 }
 
@@ -408,6 +429,82 @@ const Particles& EventEngine::particles(const RunClock& clock) const {
     synchronized_.velocity[i] = event::velocity_at(flight_[i].v, flight_[i].t, clock.time, g);
   }
   return synchronized_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sampling: runs of samples per particle and bin (event_engine.hpp)
+
+void EventEngine::add_run(int i, double* a, double* tot) const {
+  const double c = run_count_[i];
+  const double vx = inv_u0_ * flight_[i].v.x, vy = inv_u0_ * flight_[i].v.y;  // constant over the run
+  const Vec3 w = spin_scale_ * spins()[i];
+  double* b = a + static_cast<std::size_t>(run_bin_[i]) * kBinFields;
+  b[0] += c;  // the fields of Sampler::add, each summed over the run's c samples
+  b[1] += c * vx;
+  b[2] += c * vy;
+  b[3] += run_vz_[i];
+  b[4] += c * (vx * vx);
+  b[5] += c * (vy * vy);
+  b[6] += run_vz2_[i];
+  b[7] += c * w.x;
+  b[8] += c * w.y;
+  b[9] += c * w.z;
+  b[10] += c * (w.x * w.x);
+  b[11] += c * (w.y * w.y);
+  b[12] += c * (w.z * w.z);
+  tot[0] += c;
+  tot[1] += c * (vx * vx + vy * vy) + run_vz2_[i];
+  tot[2] += c * (contact::kInertiaFactor * norm2(w));
+}
+
+void EventEngine::end_run(int i) {
+  if (run_count_[i] == 0) return;
+  add_run(i, spill_.data(), spill_totals_);
+  run_count_[i] = 0;
+  run_vz_[i] = run_vz2_[i] = 0.0;
+}
+
+void EventEngine::add_pending(Sampler& s) const {
+  if (run_block_ < 0) return;
+  double* a = s.at(run_block_, 0);
+  double* tot = &s.totals[static_cast<std::size_t>(run_block_) * 3];
+  for (std::size_t k = 0; k < spill_.size(); ++k) a[k] += spill_[k];
+  for (int k = 0; k < 3; ++k) tot[k] += spill_totals_[k];
+  for (int i = 0; i < n_; ++i)
+    if (run_count_[i] > 0) add_run(i, a, tot);
+}
+
+void EventEngine::sample(Sampler& s, const RunClock& clock, double z_wall, double /*u0: inv_u0_*/,
+                         double /*diameter: spin_scale_*/) {
+  const int block = static_cast<int>(std::min<long>(s.samples / s.samples_per_block, s.blocks - 1));
+  if (block != run_block_) {  // a new block: what is held back belongs to the last one
+    add_pending(s);
+    std::fill(run_count_.begin(), run_count_.end(), 0);
+    std::fill(run_vz_.begin(), run_vz_.end(), 0.0);
+    std::fill(run_vz2_.begin(), run_vz2_.end(), 0.0);
+    spill_.assign(static_cast<std::size_t>(s.bins) * kBinFields, 0.0);
+    spill_totals_[0] = spill_totals_[1] = spill_totals_[2] = 0.0;
+    run_block_ = block;
+  }
+  const double t = clock.time, g = scene_.gravity, width = s.bin_width;
+  const int last = s.bins - 1;
+  for (int i = 0; i < n_; ++i) {
+    const Flight& f = flight_[i];
+    const double tau = t - f.t;
+    // z and v_z as particles() and Sampler::add compute them (the same bins, bit for bit).
+    const double z = f.r.z + tau * (f.v.z - 0.5 * g * tau) - z_wall;
+    const int bin = std::clamp(static_cast<int>(z / width), 0, last);
+    const double vz = inv_u0_ * (f.v.z - g * tau);
+    if (bin != run_bin_[i]) {
+      end_run(i);
+      run_bin_[i] = bin;
+    }
+    ++run_count_[i];
+    run_vz_[i] += vz;
+    run_vz2_[i] += vz * vz;
+  }
+  ++s.block_samples[block];
+  ++s.samples;
 }
 
 double EventEngine::total_energy(const RunClock& clock) const {
@@ -501,6 +598,13 @@ void EventEngine::write_state(checkpoint_io::Writer& w) const {
   w.put<std::uint64_t>(events.size());
   for (const auto& e : events) put_event(w, e);
   for (long c : {pair_collisions_, wall_collisions_, crossings_, tc_model_events_, events_}) w.put(c);
+  w.put<std::int32_t>(run_block_);
+  w.put_vector(run_bin_);
+  w.put_vector(run_count_);
+  w.put_vector(run_vz_);
+  w.put_vector(run_vz2_);
+  w.put_vector(spill_);
+  for (double x : spill_totals_) w.put(x);
 }
 
 void EventEngine::read_state(checkpoint_io::Reader& r) {
@@ -524,7 +628,24 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   std::vector<event::Event> events(n_events);
   for (auto& e : events) e = get_event(r, n_);
   for (long* c : {&pair_collisions_, &wall_collisions_, &crossings_, &tc_model_events_, &events_}) r.get(*c);
+  run_block_ = r.get<std::int32_t>();
+  r.get_vector(run_bin_);
+  r.get_vector(run_count_);
+  r.get_vector(run_vz_);
+  r.get_vector(run_vz2_);
+  r.get_vector(spill_);
+  for (double& x : spill_totals_) r.get(x);
   const std::size_t n = static_cast<std::size_t>(n_);
+  const int bins = profile_bins(scene_);
+  if (run_block_ < -1 || run_block_ >= scene_.blocks || run_bin_.size() != n || run_count_.size() != n ||
+      run_vz_.size() != n || run_vz2_.size() != n ||
+      (spill_.size() != 0 && spill_.size() != static_cast<std::size_t>(bins) * kBinFields) ||
+      (run_block_ >= 0 && spill_.empty()) ||
+      std::any_of(run_bin_.begin(), run_bin_.end(), [&](std::int32_t b) { return b < -1 || b >= bins; }) ||
+      std::any_of(run_count_.begin(), run_count_.end(), [](std::int32_t c) { return c < 0; }))
+    throw std::runtime_error("checkpoint is inconsistent with its scene (held-back samples)");
+  for (std::size_t i = 0; i < n; ++i)
+    if (run_count_[i] > 0 && run_bin_[i] < 0) throw std::runtime_error("checkpoint is corrupt (held-back samples)");
   if (n_ < 0 || n != static_cast<std::size_t>(scene_.particle_count()) || x.size() != n || v.size() != n ||
       spins().size() != n || t.size() != n || last_collision_.size() != n || cell_.size() != n || counters.size() != n)
     throw std::runtime_error("checkpoint is inconsistent with its scene");

@@ -44,6 +44,8 @@ class EventEngine final : public Engine {
   void advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) override;
   void end_stage() override {}
   const Particles& particles(const RunClock& clock) const override;
+  void sample(Sampler& sampler, const RunClock& clock, double z_wall, double u0, double diameter) override;
+  void add_pending(Sampler& sampler) const override;
   double total_energy(const RunClock& clock) const override;
   collision::IntegratorSettings map_integrator(contact::ContactKind kind) const override;
   void write_state(checkpoint_io::Writer& w) const override;
@@ -51,6 +53,13 @@ class EventEngine final : public Engine {
   void summarize(nlohmann::json& summary, double wall_seconds) const override;
   double work() const override { return static_cast<double>(events_this_process_); }
   std::string_view work_unit() const override { return "events"; }
+
+  // The cells of the scene (below): columns per side and layers per column.
+  struct CellGrid {
+    int columns = 1;
+    int layers = 1;
+  };
+  static CellGrid cells_of(const Scene& scene);
 
   long collisions() const { return pair_collisions_ + wall_collisions_; }
   long tc_model_events() const { return tc_model_events_; }
@@ -74,6 +83,9 @@ class EventEngine final : public Engine {
   void collide_wall(int i, int wall, double now, bool sampling, ContactLog& log);
   void cross(int i, double now);
   bool collapse_guard(int i, double now, double window) const;
+  // Adds particle i's held-back run of samples to the bin sums `a` (bins × kBinFields) and totals `tot`.
+  void add_run(int i, double* a, double* tot) const;
+  void end_run(int i);  // before i's velocity or spin changes: its run goes to the spill
   void record(int i, int j, const Vec3& normal, const collision::BodyState& pre, const collision::BodyState& post,
               contact::ContactKind kind, collision::Regime regime, bool binary, double now, ContactLog& log) const;
 
@@ -112,6 +124,18 @@ class EventEngine final : public Engine {
   long pair_collisions_ = 0, wall_collisions_ = 0, crossings_ = 0, tc_model_events_ = 0;
   long events_ = 0;  // processed (not stale), in the whole run
   long events_this_process_ = 0, collisions_this_process_ = 0;
+
+  // Sampling (sample()): between two changes of its velocity a particle's v_x, v_y and ω are
+  // constant, so its consecutive samples in one profile bin are held back as a run — the bin, the
+  // count and Σv_z, Σv_z² (v in U_0) — and added to the bin's sums once, when the particle changes
+  // bin, collides (into spill_) or the sampling block ends (into the Sampler). The same samples
+  // and bins as Sampler::add; sums grouped by run. All of it is checkpointed state.
+  std::vector<std::int32_t> run_bin_, run_count_;
+  std::vector<double> run_vz_, run_vz2_;
+  std::vector<double> spill_;         // [bin][field] of the block run_block_
+  double spill_totals_[3] = {0, 0, 0};
+  int run_block_ = -1;                // the sampling block of the runs and spill (−1: none)
+  double inv_u0_ = 0.0, spin_scale_ = 0.0;
 
   mutable Particles synchronized_;  // the state at the clock's time, for samples and outputs
   // synchronized_ holds the state of `synchronized_version_` at `synchronized_time_` (a chunk asks

@@ -11,9 +11,11 @@
 
 namespace stickslip::bulk {
 
+int profile_bins(const Scene& s) { return static_cast<int>(std::ceil((s.top_wall_height - s.wall_min()) / s.bin_width)) + 1; }
+
 void Sampler::init(const Scene& s, long planned_samples) {
   bin_width = s.bin_width;
-  bins = static_cast<int>(std::ceil((s.top_wall_height - s.wall_min()) / s.bin_width)) + 1;
+  bins = profile_bins(s);
   blocks = s.blocks;
   samples_per_block = std::max(1L, planned_samples / blocks);
   samples = 0;

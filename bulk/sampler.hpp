@@ -13,6 +13,9 @@ namespace stickslip::bulk {
 // Per bin and block: count, Σv_i, Σv_i², ΣΩ_i, ΣΩ_i² (i = x, y, z), normalised velocities.
 inline constexpr int kBinFields = 13;
 
+// Profile bins of the scene: from the wall's lowest position to the lid, bin_width each, one more.
+int profile_bins(const Scene& s);
+
 struct Sampler {
   int bins = 0;
   int blocks = 0;

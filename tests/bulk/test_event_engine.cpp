@@ -131,6 +131,43 @@ TEST(EventEngine, RestartContinuesBitwiseIdentically) {
   EXPECT_EQ(first_difference(full.serialize(), resumed.serialize()), -1);
 }
 
+// The event engine's sample holds back each particle's run of samples in one bin (a sum per run
+// instead of per sample): over 4 blocks, with collisions and bin changes inside runs, its profile
+// sums and totals equal those of Sampler::add on the synchronized state at the same instants to
+// round-off; the samples and block counts exactly.
+TEST(EventEngine, HeldBackSamplesEqualThePlainSamplerToRoundOff) {
+  Scene s = event_scene(0.5, 0.9, 0.5, 2.0);
+  const Particles initial = initial_particles(s);
+  EventEngine engine(s, &initial);
+  const long planned = 40;
+  Sampler held, plain;
+  held.init(s, planned);
+  plain.init(s, planned);
+  RunClock clock;
+  ContactLog log;
+  for (long k = 0; k < planned; ++k) {
+    engine.advance(1, clock, log, true);
+    const double z_wall = s.wall_position(clock.time);
+    engine.sample(held, clock, z_wall, s.velocity_unit(), s.law.diameter);
+    engine.Engine::sample(plain, clock, z_wall, s.velocity_unit(), s.law.diameter);  // Sampler::add
+  }
+  ASSERT_GT(engine.collisions(), 100);
+  EXPECT_EQ(held.samples, plain.samples);
+  EXPECT_EQ(held.block_samples, plain.block_samples);
+  Sampler before = held;
+  engine.add_pending(held);
+  EXPECT_NE(before.acc, held.acc);  // something was held back
+  ASSERT_EQ(held.acc.size(), plain.acc.size());
+  double largest = 0;
+  for (double a : plain.acc) largest = std::max(largest, std::abs(a));
+  for (std::size_t k = 0; k < plain.acc.size(); ++k)
+    ASSERT_NEAR(held.acc[k], plain.acc[k], 1e-13 * largest) << "field " << k % kBinFields << " of entry " << k;
+  for (std::size_t k = 0; k < plain.totals.size(); ++k)
+    EXPECT_NEAR(held.totals[k], plain.totals[k], 1e-13 * std::abs(plain.totals[k])) << k;
+  // Counts are sums of small integers: exact.
+  for (std::size_t k = 0; k < plain.acc.size(); k += kBinFields) EXPECT_EQ(held.acc[k], plain.acc[k]);
+}
+
 TEST(EventEngine, CorruptCheckpointIsRefused) {
   Bed bed(event_scene(0.5, 0.9, 0.5, 0.5));
   bed.run({}, {});
