@@ -1,6 +1,8 @@
 #include "bulk/event_engine.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -44,6 +46,7 @@ EventEngine::EventEngine(const Scene& scene, const Particles* initial)
   columns_ = cells.columns;
   column_width_ = scene_.base_length / columns_;
   layers_ = cells.layers;
+  stride_ = layers_ + 2;
   layer_height_ = scene_.law.diameter;
   inv_u0_ = 1.0 / scene_.velocity_unit();  // as Sampler::add takes them
   spin_scale_ = 0.5 * scene_.law.diameter / scene_.velocity_unit();
@@ -76,7 +79,7 @@ void EventEngine::start(const Particles& initial) {
   cell_.assign(n_, 0);
   crossing_direction_.assign(n_, 0);
   previous_.assign(n_, -1);
-  head_.assign(static_cast<std::size_t>(columns_) * columns_ * layers_, -1);
+  reset_cells();
   calendar_ = event::EventCalendar(static_cast<std::size_t>(n_));
   run_bin_.assign(n_, -1);
   run_count_.assign(n_, 0);
@@ -102,7 +105,20 @@ int EventEngine::cell_of(double x, double y, double z) const {
   const int cx = std::clamp(static_cast<int>(std::floor(x / column_width_)), 0, columns_ - 1);
   const int cy = std::clamp(static_cast<int>(std::floor(y / column_width_)), 0, columns_ - 1);
   const double layer = std::clamp(std::floor(z / layer_height_), 0.0, static_cast<double>(layers_ - 1));
-  return (cy * columns_ + cx) * layers_ + static_cast<int>(layer);
+  return cell_at(cy * columns_ + cx, static_cast<int>(layer));
+}
+
+void EventEngine::reset_cells() {
+  head_.assign(cell_count(), -1);
+  occupied_.assign((cell_count() + 7) / 8 + 8, 0);
+}
+
+std::uint32_t EventEngine::occupied3(int cell) const {
+  // cell ≥ 1 (the ghost below a first layer is the lowest cell scanned) and the padding holds the load.
+  const unsigned first = static_cast<unsigned>(cell - 1);
+  std::uint64_t word;
+  std::memcpy(&word, occupied_.data() + first / 8, sizeof word);
+  return static_cast<std::uint32_t>(word >> (first % 8)) & 7u;
 }
 
 void EventEngine::insert_into_cell(int i, int cell) {
@@ -111,6 +127,7 @@ void EventEngine::insert_into_cell(int i, int cell) {
   flight_[i].next = head_[cell];
   if (flight_[i].next >= 0) previous_[flight_[i].next] = i;
   head_[cell] = i;
+  occupied_[static_cast<unsigned>(cell) / 8] |= static_cast<std::uint8_t>(1u << (cell % 8));
 }
 
 void EventEngine::remove_from_cell(int i) {
@@ -119,6 +136,8 @@ void EventEngine::remove_from_cell(int i) {
   else
     head_[cell_[i]] = flight_[i].next;
   if (flight_[i].next >= 0) previous_[flight_[i].next] = previous_[i];
+  if (head_[cell_[i]] < 0)
+    occupied_[static_cast<unsigned>(cell_[i]) / 8] &= static_cast<std::uint8_t>(~(1u << (cell_[i] % 8)));
 }
 
 void EventEngine::bring_to(int i, double t) {
@@ -198,25 +217,40 @@ NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int c
 }
 
 void EventEngine::predict(int i, double now, int crossing) {
-  const int column = cell_[i] / layers_, layer = cell_[i] % layers_;
+  const int column = column_of(cell_[i]), layer = layer_of(cell_[i]);
   const int cx = column % columns_, cy = column / columns_;
   const double L = scene_.base_length, g = scene_.gravity;
   const Vec3 ri = event::position_at(flight_[i].r, flight_[i].v, flight_[i].t, now, g), vi = event::velocity_at(flight_[i].v, flight_[i].t, now, g);
-  // Layers from..to (clipped) of the column at offset (dx, dy).
-  auto neighbour = [&](int dx, int dy, int from = -1, int to = 1) {
-    int nx = cx + dx, ny = cy + dy;
-    double sx = 0, sy = 0;  // image of the neighbour column's particles
-    if (nx < 0) nx += columns_, sx = -L;
-    if (nx >= columns_) nx -= columns_, sx = L;
-    if (ny < 0) ny += columns_, sy = -L;
-    if (ny >= columns_) ny -= columns_, sy = L;
-    const int base = (ny * columns_ + nx) * layers_;
-    for (int l = std::max(0, layer + from); l <= std::min(layers_ - 1, layer + to); ++l)
-      if (head_[base + l] >= 0) predict_pair_with(i, base + l, sx, sy, now, ri, vi);
+  // The neighbouring columns at offsets −1, 0, +1 in x and in y, and the image shifts of their
+  // particles (periodic in x and y).
+  int nx[3], ny[3];
+  double sx[3], sy[3];
+  for (int k = 0; k < 3; ++k) {
+    nx[k] = cx + k - 1, ny[k] = cy + k - 1;
+    sx[k] = sy[k] = 0.0;
+    if (nx[k] < 0) nx[k] += columns_, sx[k] = -L;
+    else if (nx[k] >= columns_) nx[k] -= columns_, sx[k] = L;
+    if (ny[k] < 0) ny[k] += columns_, sy[k] = -L;
+    else if (ny[k] >= columns_) ny[k] -= columns_, sy[k] = L;
+    ny[k] *= columns_;
+  }
+  // The cells to scan as bits: bit 3k + l + 1 for layer `layer` + l (l = −1, 0, 1) of column k =
+  // 3 ky + kx; only the occupied ones are set (ghost layers are empty).
+  int here[9];
+  for (int k = 0; k < 9; ++k) here[k] = cell_at(ny[k / 3] + nx[k % 3], layer);
+  auto scan = [&](std::uint32_t bits) {
+    while (bits) {
+      const int b = std::countr_zero(bits);
+      bits &= bits - 1;
+      const int k = b / 3;
+      predict_pair_with(i, here[k] + b % 3 - 1, sx[k % 3], sy[k / 3], now, ri, vi);
+    }
   };
+  auto column_bits = [&](int kx, int ky) { return occupied3(here[3 * ky + kx]) << (3 * (3 * ky + kx)); };
   if (crossing < 0) {
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) neighbour(dx, dy);
+    std::uint32_t bits = 0;
+    for (int k = 0; k < 9; ++k) bits |= occupied3(here[k]) << (3 * k);
+    scan(bits);
     const double z = ri.z, vz = vi.z;
     // The bottom wall's prediction (~0.4 µs) is made when the particle falls into the wall's reach,
     // z < R + max z_w: most flights end in a pair collision before that.
@@ -230,16 +264,19 @@ void EventEngine::predict(int i, double now, int crossing) {
     calendar_.schedule(event::predict_top_wall(z, vz, now, radius_, g, scene_.top_wall_height), EventType::top_wall, i);
   } else if (crossing == kPlusZ || crossing == kMinusZ) {
     // After a crossing only the plane of cells that entered the 3 × 3 × 3 neighbourhood is new.
-    const int l = crossing == kPlusZ ? 1 : -1;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) neighbour(dx, dy, l, l);
+    const std::uint32_t layer_bit = crossing == kPlusZ ? 4u : 1u;  // layer + 1 or layer − 1
+    std::uint32_t bits = 0;
+    for (int k = 0; k < 9; ++k) bits |= (occupied3(here[k]) & layer_bit) << (3 * k);
+    scan(bits);
   } else {
-    for (int k = -1; k <= 1; ++k) {
-      if (crossing == kPlusX) neighbour(1, k);
-      if (crossing == kMinusX) neighbour(-1, k);
-      if (crossing == kPlusY) neighbour(k, 1);
-      if (crossing == kMinusY) neighbour(k, -1);
+    std::uint32_t bits = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (crossing == kPlusX) bits |= column_bits(2, k);
+      if (crossing == kMinusX) bits |= column_bits(0, k);
+      if (crossing == kPlusY) bits |= column_bits(k, 2);
+      if (crossing == kMinusY) bits |= column_bits(k, 0);
     }
+    scan(bits);
   }
   schedule_next_crossing(i, cx, cy, layer);
 }
@@ -339,8 +376,8 @@ void EventEngine::collide_wall(int i, int wall, double now, bool sampling, Conta
 }
 
 void EventEngine::cross(int i, double now) {
-  const int column = cell_[i] / layers_;
-  int layer = cell_[i] % layers_;
+  const int column = column_of(cell_[i]);
+  int layer = layer_of(cell_[i]);
   const int cx = column % columns_, cy = column / columns_;
   const int direction = crossing_direction_[i];
   bring_to(i, now);
@@ -363,7 +400,7 @@ void EventEngine::cross(int i, double now) {
     default: --layer; break;
   }
   remove_from_cell(i);
-  insert_into_cell(i, (ny * columns_ + nx) * layers_ + layer);
+  insert_into_cell(i, cell_at(ny * columns_ + nx, layer));
   ++crossings_;
   predict(i, now, direction);
 }
@@ -618,7 +655,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   r.get_vector(t);
   r.get_vector(last_collision_);
   const auto n_cells = r.get<std::uint64_t>();
-  if (n_cells != static_cast<std::uint64_t>(columns_) * columns_ * layers_)
+  if (n_cells != cell_count())
     throw std::runtime_error("checkpoint is inconsistent with its scene (cells)");
   r.get_vector(cell_);
   std::vector<std::uint64_t> counters;
@@ -650,20 +687,21 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
       spins().size() != n || t.size() != n || last_collision_.size() != n || cell_.size() != n || counters.size() != n)
     throw std::runtime_error("checkpoint is inconsistent with its scene");
   // The cells' lists are rebuilt (their order does not matter: the calendar orders the events).
-  head_.assign(n_cells, -1);
+  reset_cells();
   flight_.assign(n, Flight{});
   for (std::size_t i = 0; i < n; ++i) flight_[i].r = x[i], flight_[i].v = v[i], flight_[i].t = t[i];
   previous_.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
-    if (cell_[i] < 0 || static_cast<std::uint64_t>(cell_[i]) >= n_cells)
+    if (cell_[i] < 0 || static_cast<std::uint64_t>(cell_[i]) >= n_cells || layer_of(cell_[i]) < 0 ||
+        layer_of(cell_[i]) >= layers_)  // a ghost cell holds no particle
       throw std::runtime_error("checkpoint is corrupt (cells)");
     insert_into_cell(static_cast<int>(i), cell_[i]);
   }
   crossing_direction_.assign(n, 0);
   for (int i = 0; i < n_; ++i) {
-    const int column = cell_[i] / layers_;
+    const int column = column_of(cell_[i]);
     crossing_direction_[i] = static_cast<std::int8_t>(next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, column % columns_,
-                                                                    column / columns_, cell_[i] % layers_, layers_,
+                                                                    column / columns_, layer_of(cell_[i]), layers_,
                                                                     column_width_, layer_height_, scene_.gravity)
                                                           .direction);
   }

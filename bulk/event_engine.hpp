@@ -79,6 +79,7 @@ class EventEngine final : public Engine {
   void predict(int i, double now, int crossing = -1);
   void schedule_next_crossing(int i, int cx, int cy, int layer);
   void predict_pair_with(int i, int cell, double shift_x, double shift_y, double now, const Vec3& ri, const Vec3& vi);
+  std::size_t cell_count() const { return static_cast<std::size_t>(columns_) * columns_ * stride_; }
   void collide_pair(int i, int j, double now, bool sampling, ContactLog& log);
   void collide_wall(int i, int wall, double now, bool sampling, ContactLog& log);
   void cross(int i, double now);
@@ -96,6 +97,12 @@ class EventEngine final : public Engine {
   int columns_ = 0;          // per side
   double column_width_ = 0;  // L / columns_ ≥ d
   int layers_ = 1;           // per column; layer k holds k h ≤ z < (k + 1) h (the first and last open-ended)
+  // Cell c = column · stride_ + layer + 1: each column has an empty ghost cell below its first
+  // layer and above its last (stride_ = layers_ + 2), so a 3-layer scan needs no clipping.
+  int stride_ = 3;
+  int cell_at(int column, int layer) const { return column * stride_ + layer + 1; }
+  int column_of(int cell) const { return cell / stride_; }
+  int layer_of(int cell) const { return cell % stride_ - 1; }
   double layer_height_ = 0;  // h ≥ d
 
   // Per particle: the state at its own time t (lazy free flight), spin, cell, last collision.
@@ -119,6 +126,12 @@ class EventEngine final : public Engine {
   // The particles of each cell as a doubly linked list (most cells hold 0 or 1): head_ per cell,
   // Flight::next/previous_ per particle, −1 at the ends. Their order does not matter (calendar order).
   std::vector<std::int32_t> head_, previous_;
+  // One bit per cell, set while the cell holds a particle (head_ ≥ 0), and 8 bytes of padding so that
+  // any 3 adjacent bits are read with one unaligned 8-byte load: a scan visits the occupied cells of
+  // its neighbourhood only (most cells are empty), without a branch per cell.
+  std::vector<std::uint8_t> occupied_;
+  void reset_cells();
+  std::uint32_t occupied3(int cell) const;  // bits 0, 1, 2: cells cell − 1, cell, cell + 1
   event::EventCalendar calendar_;
 
   long pair_collisions_ = 0, wall_collisions_ = 0, crossings_ = 0, tc_model_events_ = 0;
