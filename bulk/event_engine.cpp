@@ -160,14 +160,14 @@ struct NextCrossing {
 NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int cy, int layer, int layers,
                            double width, double height, double g) {
   NextCrossing c;
+  // Written with selects rather than branches on the sign of the velocity (unpredictable).
   auto consider = [&](double position, double velocity, int cell, int plus, int minus) {
-    if (velocity > 0) {
-      const double when = t + std::max(0.0, ((cell + 1) * width - position) / velocity);
-      if (when < c.time) c = {when, plus};
-    } else if (velocity < 0) {
-      const double when = t + std::max(0.0, (cell * width - position) / velocity);
-      if (when < c.time) c = {when, minus};
-    }
+    if (velocity == 0.0) return;
+    const bool up = velocity > 0;
+    const double when = t + std::max(0.0, ((up ? cell + 1 : cell) * width - position) / velocity);
+    const bool earlier = when < c.time;
+    c.time = earlier ? when : c.time;
+    c.direction = earlier ? (up ? plus : minus) : c.direction;
   };
   consider(x.x, v.x, cx, 0, 1);
   consider(x.y, v.y, cy, 2, 3);
@@ -203,11 +203,6 @@ NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int c
   const double g = scene_.gravity, d = scene_.law.diameter;
   for (int j = head_[cell]; j >= 0; j = flight_[j].next) {
     if (j == i) continue;
-    // Vertical separation first: relative motion is a straight line, so a pair more than d apart
-    // in z and not approaching in z never touches (most of a tall column's members).
-    const double tau = now - flight_[j].t;
-    const double dz = ri.z - (flight_[j].r.z + tau * (flight_[j].v.z - 0.5 * g * tau)), dvz = vi.z - (flight_[j].v.z - g * tau);
-    if (std::abs(dz) > d && dz * dvz >= 0.0) continue;
     Vec3 rj = event::position_at(flight_[j].r, flight_[j].v, flight_[j].t, now, g);
     rj.x += shift_x;
     rj.y += shift_y;
