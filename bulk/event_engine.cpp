@@ -232,13 +232,20 @@ void EventEngine::predict(int i, double now, int crossing) {
   // The cells to scan as bits: bit 3k + l + 1 for layer `layer` + l (l = −1, 0, 1) of column k =
   // 3 ky + kx; only the occupied ones are set (ghost layers are empty).
   int here[9];
-  for (int k = 0; k < 9; ++k) here[k] = cell_at(ny[k / 3] + nx[k % 3], layer);
+  double shift_x[9], shift_y[9];
+  for (int k = 0; k < 9; ++k) {
+    here[k] = cell_at(ny[k / 3] + nx[k % 3], layer);
+    shift_x[k] = sx[k % 3];
+    shift_y[k] = sy[k / 3];
+  }
+  static constexpr std::int8_t kColumnOfBit[27] = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4,
+                                                   4, 5, 5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8};
   auto scan = [&](std::uint32_t bits) {
     while (bits) {
       const int b = std::countr_zero(bits);
       bits &= bits - 1;
-      const int k = b / 3;
-      predict_pair_with(i, here[k] + b % 3 - 1, sx[k % 3], sy[k / 3], now, ri, vi);
+      const int k = kColumnOfBit[b];
+      predict_pair_with(i, here[k] + (b - 3 * k) - 1, shift_x[k], shift_y[k], now, ri, vi);
     }
   };
   auto column_bits = [&](int kx, int ky) { return occupied3(here[3 * ky + kx]) << (3 * (3 * ky + kx)); };
