@@ -1,8 +1,12 @@
 #include "bulk/contacts.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
+#include <stdexcept>
+#include <string_view>
 
 namespace stickslip::bulk {
 
@@ -91,15 +95,55 @@ const char* contact_csv_header() {
          "speed,impact_angle_deg,e_n,beta,binary,regime,sliding_fraction,delta_E,delta_E_tr,delta_E_rot,E_exch,Theta,delta_E_tangential";
 }
 
+namespace {
+// One CSV row built with std::to_chars: the same text as printf's %.9g (general, 9 digits), %.6f
+// and %d, several times faster than fprintf (contacts.csv was most of an event-engine run's time).
+class RowText {
+ public:
+  void general9(double x) { put(std::to_chars(p_, end(), x, std::chars_format::general, 9)); }
+  void fixed6(double x) { put(std::to_chars(p_, end(), x, std::chars_format::fixed, 6)); }
+  void integer(int x) { put(std::to_chars(p_, end(), x)); }
+  void text(std::string_view s) {
+    if (s.size() > static_cast<std::size_t>(end() - p_)) throw std::length_error("contacts.csv row too long");
+    std::memcpy(p_, s.data(), s.size());
+    p_ += s.size();
+  }
+  void comma() { text(","); }
+  void write(std::FILE* f) const { std::fwrite(buf_, 1, static_cast<std::size_t>(p_ - buf_), f); }
+
+ private:
+  char* end() { return buf_ + sizeof buf_; }
+  void put(std::to_chars_result r) {
+    if (r.ec != std::errc()) throw std::length_error("contacts.csv row too long");
+    p_ = r.ptr;
+  }
+  char buf_[4096];  // a row holds 46 fields; %.6f of the largest double is 316 characters
+  char* p_ = buf_;
+};
+}  // namespace
+
 void write_contact_row(std::FILE* f, const ContactRecord& r) {
-  const char* kind = r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall");
-  std::fprintf(f, "%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g", r.i, r.j, kind, r.t_start, r.t_end, r.normal.x, r.normal.y,
-               r.normal.z);
+  RowText row;
+  row.integer(r.i);
+  row.comma();
+  row.integer(r.j);
+  row.comma();
+  row.text(r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall"));
+  for (double x : {r.t_start, r.t_end, r.normal.x, r.normal.y, r.normal.z}) row.comma(), row.general9(x);
   for (const collision::BodyState* s : {&r.pre, &r.post})
-    for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j}) std::fprintf(f, ",%.9g,%.9g,%.9g", v->x, v->y, v->z);
-  std::fprintf(f, ",%.9g,%.6f,%.9g,%.9g,%d,%s,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.speed, r.impact_angle_deg, r.e_n,
-               r.beta, r.binary ? 1 : 0, std::string(collision::to_string(r.regime)).c_str(), r.sliding_fraction,
-               r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta, r.delta_E_tangential);
+    for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j})
+      for (double x : {v->x, v->y, v->z}) row.comma(), row.general9(x);
+  row.comma(), row.general9(r.speed);
+  row.comma(), row.fixed6(r.impact_angle_deg);
+  row.comma(), row.general9(r.e_n);
+  row.comma(), row.general9(r.beta);
+  row.comma(), row.integer(r.binary ? 1 : 0);
+  row.comma(), row.text(collision::to_string(r.regime));
+  row.comma(), row.fixed6(r.sliding_fraction);
+  for (double x : {r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta, r.delta_E_tangential})
+    row.comma(), row.general9(x);
+  row.text("\n");
+  row.write(f);
 }
 
 }  // namespace stickslip::bulk

@@ -61,11 +61,6 @@ bool DumpReader::next(DumpFrame& f) {
   bool have_time = false, have_units = false, have_step = false;
   long count = -1;
   f.line = line_ + 1;
-  auto expect_item = [&](const char* item) {
-    if (!getline(s)) fail(std::string("the file ends inside a snapshot: expected ITEM: ") + item);
-    if (s.rfind(std::string("ITEM: ") + item, 0) != 0)
-      fail("expected ITEM: " + std::string(item) + ", found '" + s.substr(0, 60) + "'");
-  };
   auto value_line = [&](const char* what) {
     if (!getline(s)) fail(std::string("the file ends inside a snapshot: expected the ") + what);
     return s;

@@ -4,6 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iterator>
+#include <limits>
+#include <string>
 #include <memory>
 #include <numbers>
 #include <nlohmann/json.hpp>
@@ -252,6 +257,68 @@ TEST(BedValidation, BinaryPairBetaMatchesTheImpactSolver) {
   // The regime comes from the contact's own stick/slide log; it must be the impact solver's.
   EXPECT_GT(gross, 10);
   EXPECT_GE(regimes_agree, regimes * 95 / 100) << regimes_agree << " of " << regimes;
+}
+
+}  // namespace
+}  // namespace stickslip::bulk
+
+namespace stickslip::bulk {
+namespace {
+
+// write_contact_row formats with std::to_chars; the text must be what fprintf's %d, %.9g and %.6f
+// give (the format contacts.csv has always had), for ordinary, tiny, huge, signed-zero and
+// non-finite values.
+std::string printf_row(const ContactRecord& r) {
+  char* buf = nullptr;
+  std::size_t len = 0;
+  std::FILE* f = open_memstream(&buf, &len);
+  const char* kind = r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall");
+  std::fprintf(f, "%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g", r.i, r.j, kind, r.t_start, r.t_end, r.normal.x, r.normal.y,
+               r.normal.z);
+  for (const collision::BodyState* s : {&r.pre, &r.post})
+    for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j}) std::fprintf(f, ",%.9g,%.9g,%.9g", v->x, v->y, v->z);
+  std::fprintf(f, ",%.9g,%.6f,%.9g,%.9g,%d,%s,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.speed, r.impact_angle_deg, r.e_n,
+               r.beta, r.binary ? 1 : 0, std::string(collision::to_string(r.regime)).c_str(), r.sliding_fraction,
+               r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta, r.delta_E_tangential);
+  std::fclose(f);
+  std::string s(buf, len);
+  std::free(buf);
+  return s;
+}
+
+std::string row_of(const ContactRecord& r) {
+  char* buf = nullptr;
+  std::size_t len = 0;
+  std::FILE* f = open_memstream(&buf, &len);
+  write_contact_row(f, r);
+  std::fclose(f);
+  std::string s(buf, len);
+  std::free(buf);
+  return s;
+}
+
+TEST(ContactsCsv, RowsAreTheTextOfPrintfFormats) {
+  const double values[] = {0.0, -0.0, 1.0, -1.0 / 3.0, 2.0 / 3.0 * 1e-300, 6.02214076e23, 1e300, -1.7976931348623157e308,
+                           4.9e-324, 123456789.0, 1234567890.0, 0.000123456789012, 89.9999995, 0.5,
+                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()};
+  const int n = static_cast<int>(std::size(values));
+  for (int shift = 0; shift < n; ++shift) {
+    auto v = [&](int k) { return values[(k + shift) % n]; };
+    ContactRecord r;
+    r.i = 17 + shift;
+    r.j = shift % 3 == 0 ? kBottomWall : (shift % 3 == 1 ? kTopWall : 1234);
+    r.t_start = v(0), r.t_end = v(1), r.normal = {v(2), v(3), v(4)};
+    r.pre = {{v(5), v(6), v(7)}, {v(8), v(9), v(10)}, {v(11), v(12), v(13)}, {v(14), v(15), v(16)}};
+    r.post = {{v(17), v(0), v(1)}, {v(2), v(3), v(4)}, {v(5), v(6), v(7)}, {v(8), v(9), v(10)}};
+    r.speed = v(11), r.impact_angle_deg = v(12), r.e_n = v(13), r.beta = v(14);
+    r.binary = shift % 2 == 0;
+    r.regime = shift % 2 ? collision::Regime::gross_sliding : collision::Regime::sticking;
+    r.sliding_fraction = v(15);
+    r.delta_E = v(16), r.delta_translational = v(17), r.delta_rotational = v(0), r.exchange = v(1), r.theta = v(2);
+    r.delta_E_tangential = v(3);
+    EXPECT_EQ(row_of(r), printf_row(r)) << "shift " << shift;
+  }
 }
 
 }  // namespace
