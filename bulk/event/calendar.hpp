@@ -5,12 +5,22 @@
 //
 // Layout (two levels, the per-particle event lists of the EDMD literature): every event is kept in
 // the list of the particle that scheduled it (its first argument; particle-less events in a list of
-// their own), each list remembers its earliest entry, and a complete binary tournament tree over the
-// lists finds the earliest of those. A particle whose state changed drops its own list at once
-// (`renew`: every entry in it involves that particle); its events in other lists are dropped when
-// they come to the front of their list. Compared with one heap of every prediction (~8 per
-// particle, 14 levels) a scheduled event costs an append, and a processed one a scan of a short
-// list and one leaf-to-root pass of a tree of N leaves.
+// their own), each list remembers its earliest entry (its front), and a bucket (calendar) queue over
+// the lists' fronts finds the earliest of those. A particle whose state changed drops its own list
+// at once (`renew`: every entry in it involves that particle); its events in other lists are dropped
+// when they come to the front of their list. Compared with one heap of every prediction (~8 per
+// particle, 14 levels) a scheduled event costs an append, and a processed one a scan of a short list
+// and the move of a few lists between buckets (O(1), where a tournament tree over N lists costs
+// log2 N levels per changed front).
+//
+// The bucket queue: a list whose front is at time t is in bucket k = floor(t / w) (w > 0 chosen
+// from the spacing of the fronts; any w gives the same order). k is a non-decreasing function of t,
+// so the earliest front is in the lowest non-empty bucket, and every front of equal time is in the
+// same bucket: the minimum by `before` over that bucket alone is the minimum over all lists, ties
+// included. Buckets k in [base, base + M) are a cyclic window of M doubly linked lists (with a bit
+// per bucket saying it is occupied); fronts beyond the window wait in a heap by k and enter the
+// window as its base advances, and a front before the base moves the base back, so that no front is
+// ever below the base and none in the heap is below the window's end.
 //
 // A particle's next cell crossing (the most frequent event) is kept apart from its list, in a slot
 // of one event per particle that every new crossing replaces (`schedule_crossing`): the list's front
@@ -19,6 +29,7 @@
 // Order: a strict total order on (time, type, a, b, counters), so the sequence of events popped
 // depends only on the set of valid events scheduled, not on the order of scheduling, on which list
 // holds an event, or on the layout: runs are bitwise reproducible. Pair events are stored with a < b.
+#include <algorithm>
 #include <cstddef>
 #include <cmath>
 #include <cstdint>
@@ -135,7 +146,7 @@ class EventCalendar {
     return particle == kNoParticle ? counters_.size() : static_cast<std::size_t>(particle);
   }
   static constexpr double kNoTime = std::numeric_limits<double>::infinity();
-  static constexpr std::uint8_t kTreeStale = 1;   // the list's front changed: its leaf-to-root path is out of date
+  static constexpr std::uint8_t kPlaceStale = 1;  // the list's front changed: its bucket is out of date
   static constexpr std::uint8_t kFrontStale = 2;  // an entry was removed from the list: its front is unknown
   // Why schedule takes no event: a NaN time or a particle out of range throws, ±∞ returns false.
   bool refuse(double time, std::int32_t a, std::int32_t b) const;
@@ -160,14 +171,47 @@ class EventCalendar {
       front_time_[list] = best < 0 ? kNoTime : lists_[list][best].time;
     }
   }
-  // The list's front changed: the tree is updated before the next peek.
+  // The list's front changed: it moves to its new bucket before the next peek.
   void mark(std::size_t list) {
     if (!is_dirty_[list]) dirty_.push_back(static_cast<std::int32_t>(list));
-    is_dirty_[list] |= kTreeStale;
+    is_dirty_[list] |= kPlaceStale;
   }
   [[noreturn]] void refuse_crossing(double time, std::int32_t particle) const;
-  void update_tree();
-  void rebuild_tree();
+  void update_index();          // refreshes the dirty lists' fronts and moves them to their buckets
+  std::int32_t earliest_list();  // the list whose front is earliest by `before`, −1 if none
+  void rebuild_index();         // chooses the bucket width from the fronts and files every list anew
+
+  // Bucket queue (see the top of the file). A list's place: in no bucket (empty front), in window
+  // bucket `key` (prev/next: its neighbours there, −1 at the ends) or in the overflow heap at
+  // position `next`.
+  static constexpr std::int32_t kUnfiled = -3, kOverflow = -4;  // Place::prev when not in a window bucket
+  struct Place {
+    std::int64_t key = 0;
+    std::int32_t prev = kUnfiled;
+    std::int32_t next = -1;
+  };
+  std::int64_t key_of(double time) const {
+    // Truncation, like floor, is non-decreasing (it merely makes the bucket around 0 twice as
+    // wide). The clamp keeps the key far inside the int64 range, so that base_ + M and differences
+    // of keys cannot overflow, and keeps it non-decreasing.
+    const double k = std::min(std::max(time * inverse_width_, -kKeyLimit), kKeyLimit);
+    return static_cast<std::int64_t>(k);
+  }
+  static constexpr double kKeyLimit = 0x1p61;
+  // Speed only (any values give the same order): the bucket width in mean spacings of the earliest
+  // fronts, and how often (in peeks per list) the width is chosen again as the fronts' spacing drifts.
+  static constexpr double kSpacingsPerBucket = 0.5;
+  static constexpr std::size_t kPeeksPerListBetweenRebuilds = 8;
+  static constexpr std::size_t kMostBucketsPerList = 16;  // bounds the window's memory
+  void refile(std::int32_t list);                      // to the bucket of its front (which changed)
+  void file(std::int32_t list, std::int64_t key);      // into bucket `key`, in the window or the heap
+  void file_outside(std::int32_t list, std::int64_t key);  // `key` not in the window
+  void unfile(std::int32_t list);
+  void advance_base(std::int64_t base);  // base_ forward; heap entries now in the window move in
+  void heap_up(std::size_t pos);
+  void heap_down(std::size_t pos);
+  void heap_erase(std::size_t pos);
+  void set_window(std::size_t slots);
 
   std::vector<std::uint64_t> counters_;
   std::vector<std::vector<Event>> lists_;  // per particle, plus one for particle-less events
@@ -175,10 +219,18 @@ class EventCalendar {
   std::vector<std::int32_t> best_;         // index of each list's earliest entry, −1 if empty
   std::vector<std::int32_t> front_;        // best_, or kSlot when the slot is earlier, −1 if both empty
   std::vector<double> front_time_;         // its time (kNever if empty)
-  std::vector<std::int32_t> tree_;         // tournament tree: node k holds the winning list of its leaves
-  std::vector<std::int32_t> dirty_;        // lists whose front changed since the last tree update
+  std::vector<std::int32_t> dirty_;        // lists whose front changed since the last index update
   std::vector<std::uint8_t> is_dirty_;
-  std::size_t leaves_ = 1;                 // power of two ≥ number of lists
+  std::vector<Place> place_;               // per list
+  std::vector<std::int32_t> bucket_;       // window bucket key & mask_: its first list, −1 if empty
+  std::vector<std::uint64_t> occupied_;    // a bit per window bucket
+  std::vector<std::int32_t> overflow_;     // min-heap by key of the lists beyond the window
+  std::size_t mask_ = 0;                   // window size M − 1 (M a power of two ≥ 64)
+  std::int64_t base_ = 0;                  // the window's first bucket: no filed key is below it
+  std::size_t in_window_ = 0;
+  double inverse_width_ = 1.0;             // 1 / w
+  std::int32_t winner_ = -1;               // the list of the event the last peek returned
+  std::size_t peeks_until_rebuild_ = 0;    // the width follows the fronts' spacing as the run goes
   std::size_t size_ = 0;
 };
 

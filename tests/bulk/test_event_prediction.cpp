@@ -753,5 +753,93 @@ TEST(Calendar, PopsTheEarliestValidEventAgainstABruteForceReference) {
   for (const auto& e : crossing) valid += e && !stale(*e);
   EXPECT_EQ(c.entries().size(), valid);
 }
+
+// The same definition when the times are spread over many orders of magnitude, far beyond the
+// bucket window, and scheduled before the last event popped: the calendar's buckets, its overflow
+// heap and the moves of its window back and forth must not change which event comes next.
+TEST(Calendar, PopsTheEarliestValidEventWhateverTheSpreadOfTimes) {
+  constexpr int n = 53;
+  EventCalendar c(n);
+  std::vector<Event> valid_events;  // scheduled, valid, not popped; crossings in `crossing`
+  std::vector<std::optional<Event>> crossing(n);
+  std::vector<std::uint64_t> counters(n, 0);
+  auto stale = [&](const Event& e) {
+    return (e.a != kNoParticle && counters[e.a] != e.count_a) || (e.b != kNoParticle && counters[e.b] != e.count_b);
+  };
+  std::mt19937_64 rng(23);
+  std::uniform_int_distribution<int> particle(0, n - 1), action(0, 9), spread(0, 7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double now = 0.0;
+  // Near ties, a dense cluster at the front, far future and past (before `now`), huge magnitudes.
+  auto draw_time = [&]() {
+    switch (spread(rng)) {
+      case 0: return now + 1e-3 * std::floor(8.0 * u(rng));
+      case 1: return now + 1e-9 * u(rng);
+      case 2: return now + 1e6 * u(rng);
+      case 3: return now - 10.0 * u(rng);
+      case 4: return 1e300 * u(rng);
+      case 5: return now + 1e3 * u(rng);
+      default: return now + std::pow(10.0, -6.0 + 9.0 * u(rng));  // every bucket width has some beyond its window
+    }
+  };
+  long pops = 0, popped_before_previous = 0, empty_pops = 0;
+  for (int step = 0; step < 30000; ++step) {
+    const int a = particle(rng);
+    // Every 5000 steps, a stretch of pops and future events only: the window advances through a
+    // sparse future, and what waited beyond it must come in before it is due.
+    const bool advancing = step % 5000 >= 3000;
+    const double time = advancing ? now + std::pow(10.0, -6.0 + 9.0 * u(rng)) : draw_time();
+    switch (advancing ? (action(rng) < 3 ? 0 : 9) : action(rng)) {
+      case 0: case 1: case 2: case 3: {
+        const int b = particle(rng);
+        const EventType type = b == a ? EventType::top_wall : EventType::pair_collision;
+        c.schedule(time, type, a, b == a ? kNoParticle : b);
+        Event e{time, type, std::min(a, b), b == a ? kNoParticle : std::max(a, b), 0, 0};
+        e.count_a = counters[e.a];
+        if (e.b != kNoParticle) e.count_b = counters[e.b];
+        valid_events.push_back(e);
+        break;
+      }
+      case 4: case 5:
+        c.schedule_crossing(time, a);
+        crossing[a] = Event{time, EventType::cell_crossing, a, kNoParticle, counters[a], 0};
+        break;
+      case 6: c.renew(a); ++counters[a]; crossing[a].reset(); break;
+      default: {
+        std::erase_if(valid_events, stale);
+        std::vector<Event> valid = valid_events;
+        for (const auto& e : crossing)
+          if (e && !stale(*e)) valid.push_back(*e);
+        const auto got = c.pop();
+        if (valid.empty()) {
+          ASSERT_FALSE(got.has_value()) << "step " << step;
+          ++empty_pops;
+          break;
+        }
+        const Event want = *std::min_element(valid.begin(), valid.end(), earlier);
+        ASSERT_TRUE(got.has_value()) << "step " << step;
+        ASSERT_EQ(got->time, want.time) << "step " << step;
+        ASSERT_EQ(got->type, want.type) << "step " << step;
+        ASSERT_EQ(got->a, want.a) << "step " << step;
+        ASSERT_EQ(got->b, want.b) << "step " << step;
+        ASSERT_EQ(got->count_a, want.count_a) << "step " << step;
+        ASSERT_EQ(got->count_b, want.count_b) << "step " << step;
+        if (want.type == EventType::cell_crossing)
+          crossing[want.a].reset();
+        else
+          valid_events.erase(std::find_if(valid_events.begin(), valid_events.end(), [&](const Event& e) {
+            return e.time == want.time && e.type == want.type && e.a == want.a && e.b == want.b &&
+                   e.count_a == want.count_a && e.count_b == want.count_b;
+          }));
+        popped_before_previous += got->time < now;
+        now = got->time;
+        ++pops;
+      }
+    }
+  }
+  EXPECT_GT(pops, 5000);
+  EXPECT_GT(popped_before_previous, 100);  // the window did move back
+  EXPECT_GT(empty_pops, 10);               // and it drained
+}
 }  // namespace
 }  // namespace stickslip::bulk::event
