@@ -142,7 +142,8 @@ void EventCalendar::heap_erase(std::size_t pos) {
     // starts at this key, and the lists it no longer reaches go to the heap.
     std::vector<std::int32_t> filed;
     for (std::size_t l = 0; l < place_.size(); ++l)
-      if (place_[l].prev != kUnfiled && static_cast<std::int32_t>(l) != list) filed.push_back(static_cast<std::int32_t>(l));
+      if (place_[l].prev != kUnfiled && static_cast<std::int32_t>(l) != list)
+        filed.push_back(static_cast<std::int32_t>(l));
     for (const std::int32_t l : filed) unfile(l);
     base_ = key;
     for (const std::int32_t l : filed) file(l, place_[l].key);
@@ -209,8 +210,9 @@ std::int32_t EventCalendar::earliest_list() {
 
 void EventCalendar::rebuild_index() {
   // w from the spacing of the earliest fronts (where the base works): half a spacing (measured
-  // faster than 1, 2 or 4 in the bed), so that a bucket seldom holds two; M a power of two that reaches all but the latest 1/64 of the fronts, so that few wait in
-  // the heap (the fronts spread over ~10^4 spacings in a vibrated bed: a few flights are long).
+  // faster than 1, 2 or 4 in the bed), so that a bucket seldom holds two; M a power of two that
+  // reaches all but the latest 1/64 of the fronts, so that few wait in the heap (the fronts spread
+  // over ~10^4 spacings in a vibrated bed: a few flights are long).
   std::vector<double> times;
   times.reserve(front_time_.size());
   for (std::size_t l = 0; l < front_time_.size(); ++l)

@@ -13,14 +13,16 @@
 // and the move of a few lists between buckets (O(1), where a tournament tree over N lists costs
 // log2 N levels per changed front).
 //
-// The bucket queue: a list whose front is at time t is in bucket k = floor(t / w) (w > 0 chosen
-// from the spacing of the fronts; any w gives the same order). k is a non-decreasing function of t,
-// so the earliest front is in the lowest non-empty bucket, and every front of equal time is in the
-// same bucket: the minimum by `before` over that bucket alone is the minimum over all lists, ties
-// included. Buckets k in [base, base + M) are a cyclic window of M doubly linked lists (with a bit
-// per bucket saying it is occupied); fronts beyond the window wait in a heap by k and enter the
-// window as its base advances, and a front before the base moves the base back, so that no front is
-// ever below the base and none in the heap is below the window's end.
+// The bucket queue: a list whose front is at time t is in bucket k = trunc(t / w), clamped (w > 0
+// chosen from the spacing of the fronts; any w gives the same order). k is a non-decreasing
+// function of t, so the earliest front is in the lowest non-empty bucket, and every front of equal
+// time is in the same bucket: the minimum by `before` over that bucket alone is the minimum over
+// all lists, ties included (two lists may hold the same event, a pair predicted from both sides:
+// either gives the same event, and its collision renews both lists). Buckets k in [base, base + M)
+// are a cyclic window of M doubly linked lists (with a bit per bucket saying it is occupied);
+// fronts beyond the window wait in a heap by k and enter the window as its base advances, and a
+// front before the base moves the base back, so that no front is ever below the base and none in
+// the heap is below the window's end.
 //
 // A particle's next cell crossing (the most frequent event) is kept apart from its list, in a slot
 // of one event per particle that every new crossing replaces (`schedule_crossing`): the list's front
