@@ -248,10 +248,10 @@ void EventEngine::predict(int i, double now, int crossing) {
       predict_pair_with(i, here[k] + (b - 3 * k) - 1, shift_x[k], shift_y[k], now, ri, vi);
     }
   };
-  auto column_bits = [&](int kx, int ky) { return occupied3(here[3 * ky + kx]) << (3 * (3 * ky + kx)); };
+  auto column_bits = [&](int k) { return occupied3(here[k]) << (3 * k); };  // column k = 3 ky + kx
   if (crossing < 0) {
     std::uint32_t bits = 0;
-    for (int k = 0; k < 9; ++k) bits |= occupied3(here[k]) << (3 * k);
+    for (int k = 0; k < 9; ++k) bits |= column_bits(k);
     scan(bits);
     const double z = ri.z, vz = vi.z;
     // The bottom wall's prediction (~0.4 µs) is made when the particle falls into the wall's reach,
@@ -268,15 +268,15 @@ void EventEngine::predict(int i, double now, int crossing) {
     // After a crossing only the plane of cells that entered the 3 × 3 × 3 neighbourhood is new.
     const std::uint32_t layer_bit = crossing == kPlusZ ? 4u : 1u;  // layer + 1 or layer − 1
     std::uint32_t bits = 0;
-    for (int k = 0; k < 9; ++k) bits |= (occupied3(here[k]) & layer_bit) << (3 * k);
+    for (int k = 0; k < 9; ++k) bits |= column_bits(k) & (layer_bit << (3 * k));
     scan(bits);
   } else {
     std::uint32_t bits = 0;
     for (int k = 0; k < 3; ++k) {
-      if (crossing == kPlusX) bits |= column_bits(2, k);
-      if (crossing == kMinusX) bits |= column_bits(0, k);
-      if (crossing == kPlusY) bits |= column_bits(k, 2);
-      if (crossing == kMinusY) bits |= column_bits(k, 0);
+      if (crossing == kPlusX) bits |= column_bits(3 * k + 2);
+      if (crossing == kMinusX) bits |= column_bits(3 * k);
+      if (crossing == kPlusY) bits |= column_bits(6 + k);
+      if (crossing == kMinusY) bits |= column_bits(k);
     }
     scan(bits);
   }
@@ -474,26 +474,9 @@ const Particles& EventEngine::particles(const RunClock& clock) const {
 // Sampling: runs of samples per particle and bin (event_engine.hpp)
 
 void EventEngine::add_run(int i, double* a, double* tot) const {
-  const double c = run_count_[i];
-  const double vx = inv_u0_ * flight_[i].v.x, vy = inv_u0_ * flight_[i].v.y;  // constant over the run
-  const Vec3 w = spin_scale_ * spins()[i];
-  double* b = a + static_cast<std::size_t>(run_bin_[i]) * kBinFields;
-  b[0] += c;  // the fields of Sampler::add, each summed over the run's c samples
-  b[1] += c * vx;
-  b[2] += c * vy;
-  b[3] += run_vz_[i];
-  b[4] += c * (vx * vx);
-  b[5] += c * (vy * vy);
-  b[6] += run_vz2_[i];
-  b[7] += c * w.x;
-  b[8] += c * w.y;
-  b[9] += c * w.z;
-  b[10] += c * (w.x * w.x);
-  b[11] += c * (w.y * w.y);
-  b[12] += c * (w.z * w.z);
-  tot[0] += c;
-  tot[1] += c * (vx * vx + vy * vy) + run_vz2_[i];
-  tot[2] += c * (contact::kInertiaFactor * norm2(w));
+  add_samples_to_bin(a + static_cast<std::size_t>(run_bin_[i]) * kBinFields, tot[0], tot[1], tot[2], run_count_[i],
+                     inv_u0_ * flight_[i].v.x, inv_u0_ * flight_[i].v.y, run_vz_[i], run_vz2_[i],  // v_x, v_y constant over the run
+                     spin_scale_ * spins()[i]);
 }
 
 void EventEngine::end_run(int i) {

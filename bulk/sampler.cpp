@@ -39,23 +39,8 @@ void Sampler::add(const std::vector<Vec3>& position, const std::vector<Vec3>& ve
     const int bin = std::clamp(static_cast<int>(z / bin_width), 0, bins - 1);
     const Vec3 v = inv_u0 * velocity[p];
     const Vec3 w = spin_scale * omega[p];
-    double* a = block_acc + static_cast<std::size_t>(bin) * kBinFields;
-    a[0] += 1.0;
-    a[1] += v.x;
-    a[2] += v.y;
-    a[3] += v.z;
-    a[4] += v.x * v.x;
-    a[5] += v.y * v.y;
-    a[6] += v.z * v.z;
-    a[7] += w.x;
-    a[8] += w.y;
-    a[9] += w.z;
-    a[10] += w.x * w.x;
-    a[11] += w.y * w.y;
-    a[12] += w.z * w.z;
-    tot_n += 1.0;
-    tot_t += norm2(v);
-    tot_r += contact::kInertiaFactor * norm2(w);
+    add_samples_to_bin(block_acc + static_cast<std::size_t>(bin) * kBinFields, tot_n, tot_t, tot_r, 1.0, v.x, v.y, v.z,
+                       v.z * v.z, w);
   }
   tot[0] = tot_n;
   tot[1] = tot_t;

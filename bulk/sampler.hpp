@@ -16,6 +16,30 @@ inline constexpr int kBinFields = 13;
 // Profile bins of the scene: from the wall's lowest position to the lid, bin_width each, one more.
 int profile_bins(const Scene& s);
 
+// Adds `count` samples of one particle in one bin to the bin's fields `a` and the totals: v_x, v_y
+// and w = Ω constant over them (v in U_0), Σv_z and Σv_z² over them. The one definition of the
+// fields' layout: Sampler::add adds one sample (count 1, which multiplies exactly), the event
+// engine a run of samples between two collisions of the particle.
+inline void add_samples_to_bin(double* a, double& tot_n, double& tot_t, double& tot_r, double count, double vx,
+                               double vy, double sum_vz, double sum_vz2, const Vec3& w) {
+  a[0] += count;
+  a[1] += count * vx;
+  a[2] += count * vy;
+  a[3] += sum_vz;
+  a[4] += count * (vx * vx);
+  a[5] += count * (vy * vy);
+  a[6] += sum_vz2;
+  a[7] += count * w.x;
+  a[8] += count * w.y;
+  a[9] += count * w.z;
+  a[10] += count * (w.x * w.x);
+  a[11] += count * (w.y * w.y);
+  a[12] += count * (w.z * w.z);
+  tot_n += count;
+  tot_t += count * (vx * vx + vy * vy) + sum_vz2;  // Σ|v|²
+  tot_r += count * (contact::kInertiaFactor * norm2(w));
+}
+
 struct Sampler {
   int bins = 0;
   int blocks = 0;
