@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "bulk/event/calendar.hpp"
@@ -583,6 +584,54 @@ std::vector<Event> drain(EventCalendar& c) {
   return out;
 }
 
+// The brute-force references of the calendar tests below.
+
+// Every field of an event that the calendar's order and staleness read.
+bool same_event(const Event& x, const Event& y) {
+  return x.time == y.time && x.type == y.type && x.a == y.a && x.b == y.b && x.count_a == y.count_a &&
+         x.count_b == y.count_b;
+}
+
+std::string text(const Event& e) {
+  char s[160];
+  std::snprintf(s, sizeof s, "{t = %.17g, type %d, a %d, b %d, counts %llu %llu}", e.time, static_cast<int>(e.type), e.a,
+                e.b, static_cast<unsigned long long>(e.count_a), static_cast<unsigned long long>(e.count_b));
+  return s;
+}
+
+// The event schedule(time, type, a, b) stores: a pair as (min, max), stamped with the counters.
+Event stamped(double time, EventType type, int a, int b, const std::vector<std::uint64_t>& counters) {
+  Event e{time, type, b == kNoParticle ? a : std::min(a, b), b == kNoParticle ? kNoParticle : std::max(a, b), 0, 0};
+  e.count_a = counters[e.a];
+  if (e.b != kNoParticle) e.count_b = counters[e.b];
+  return e;
+}
+
+// `got`, what a pop returned, is the earliest (by `earlier`) valid event of `pending` and `crossing`
+// (each particle's latest crossing), which is then removed from them; `empty`: there was none.
+template <class Stale>
+::testing::AssertionResult pops_the_earliest(const std::optional<Event>& got, std::vector<Event>& pending,
+                                             std::vector<std::optional<Event>>& crossing, const Stale& stale,
+                                             bool& empty) {
+  std::vector<Event> valid;
+  for (const Event& e : pending)
+    if (!stale(e)) valid.push_back(e);
+  for (const auto& e : crossing)
+    if (e && !stale(*e)) valid.push_back(*e);
+  empty = valid.empty();
+  if (empty)
+    return got ? ::testing::AssertionFailure() << "popped " << text(*got) << " with no valid event left"
+               : ::testing::AssertionSuccess();
+  const Event want = *std::min_element(valid.begin(), valid.end(), earlier);
+  if (!got) return ::testing::AssertionFailure() << "popped nothing, want " << text(want);
+  if (!same_event(*got, want)) return ::testing::AssertionFailure() << "popped " << text(*got) << ", want " << text(want);
+  if (want.type == EventType::cell_crossing)
+    crossing[want.a].reset();
+  else
+    pending.erase(std::find_if(pending.begin(), pending.end(), [&](const Event& e) { return same_event(e, want); }));
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Calendar, PopsInTimeOrder) {
   EventCalendar c(100);
   std::mt19937_64 rng(4);
@@ -700,10 +749,7 @@ TEST(Calendar, PopsTheEarliestValidEventAgainstABruteForceReference) {
         const int b = particle(rng);
         const EventType type = b == a ? EventType::bottom_wall : EventType::pair_collision;
         c.schedule(time, type, a, b == a ? kNoParticle : b);
-        Event e{time, type, std::min(a, b), b == a ? kNoParticle : std::max(a, b), 0, 0};
-        e.count_a = counters[e.a];
-        if (e.b != kNoParticle) e.count_b = counters[e.b];
-        reference.push_back(e);
+        reference.push_back(stamped(time, type, a, b == a ? kNoParticle : b, counters));
         break;
       }
       case 3: case 4: {
@@ -716,31 +762,10 @@ TEST(Calendar, PopsTheEarliestValidEventAgainstABruteForceReference) {
       case 5: c.renew(a); ++counters[a]; crossing[a].reset(); break;
       case 6: c.invalidate(a); ++counters[a]; break;
       default: {
-        std::vector<Event> valid;
-        for (const Event& e : reference)
-          if (!stale(e)) valid.push_back(e);
-        for (const auto& e : crossing)
-          if (e && !stale(*e)) valid.push_back(*e);
         const auto got = c.pop();
-        if (valid.empty()) {
-          ASSERT_FALSE(got.has_value()) << "step " << step;
-          break;
-        }
-        const Event want = *std::min_element(valid.begin(), valid.end(), earlier);
-        ASSERT_TRUE(got.has_value()) << "step " << step;
-        ASSERT_EQ(got->time, want.time) << "step " << step;
-        ASSERT_EQ(got->type, want.type) << "step " << step;
-        ASSERT_EQ(got->a, want.a) << "step " << step;
-        ASSERT_EQ(got->b, want.b) << "step " << step;
-        ASSERT_EQ(got->count_a, want.count_a) << "step " << step;
-        ASSERT_EQ(got->count_b, want.count_b) << "step " << step;
-        if (want.type == EventType::cell_crossing)
-          crossing[want.a].reset();
-        else
-          reference.erase(std::find_if(reference.begin(), reference.end(), [&](const Event& e) {
-            return e.time == want.time && e.type == want.type && e.a == want.a && e.b == want.b &&
-                   e.count_a == want.count_a && e.count_b == want.count_b;
-          }));
+        bool empty = false;
+        ASSERT_TRUE(pops_the_earliest(got, reference, crossing, stale, empty)) << "step " << step;
+        if (empty) break;
         now = got->time;
         ++pops;
       }
@@ -794,10 +819,7 @@ TEST(Calendar, PopsTheEarliestValidEventWhateverTheSpreadOfTimes) {
         const int b = particle(rng);
         const EventType type = b == a ? EventType::top_wall : EventType::pair_collision;
         c.schedule(time, type, a, b == a ? kNoParticle : b);
-        Event e{time, type, std::min(a, b), b == a ? kNoParticle : std::max(a, b), 0, 0};
-        e.count_a = counters[e.a];
-        if (e.b != kNoParticle) e.count_b = counters[e.b];
-        valid_events.push_back(e);
+        valid_events.push_back(stamped(time, type, a, b == a ? kNoParticle : b, counters));
         break;
       }
       case 4: case 5:
@@ -807,30 +829,13 @@ TEST(Calendar, PopsTheEarliestValidEventWhateverTheSpreadOfTimes) {
       case 6: c.renew(a); ++counters[a]; crossing[a].reset(); break;
       default: {
         std::erase_if(valid_events, stale);
-        std::vector<Event> valid = valid_events;
-        for (const auto& e : crossing)
-          if (e && !stale(*e)) valid.push_back(*e);
         const auto got = c.pop();
-        if (valid.empty()) {
-          ASSERT_FALSE(got.has_value()) << "step " << step;
+        bool empty = false;
+        ASSERT_TRUE(pops_the_earliest(got, valid_events, crossing, stale, empty)) << "step " << step;
+        if (empty) {
           ++empty_pops;
           break;
         }
-        const Event want = *std::min_element(valid.begin(), valid.end(), earlier);
-        ASSERT_TRUE(got.has_value()) << "step " << step;
-        ASSERT_EQ(got->time, want.time) << "step " << step;
-        ASSERT_EQ(got->type, want.type) << "step " << step;
-        ASSERT_EQ(got->a, want.a) << "step " << step;
-        ASSERT_EQ(got->b, want.b) << "step " << step;
-        ASSERT_EQ(got->count_a, want.count_a) << "step " << step;
-        ASSERT_EQ(got->count_b, want.count_b) << "step " << step;
-        if (want.type == EventType::cell_crossing)
-          crossing[want.a].reset();
-        else
-          valid_events.erase(std::find_if(valid_events.begin(), valid_events.end(), [&](const Event& e) {
-            return e.time == want.time && e.type == want.type && e.a == want.a && e.b == want.b &&
-                   e.count_a == want.count_a && e.count_b == want.count_b;
-          }));
         popped_before_previous += got->time < now;
         now = got->time;
         ++pops;
