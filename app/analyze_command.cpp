@@ -4,8 +4,8 @@
 
 #include "app/bed_run.hpp"
 #include "app/commands.hpp"
-#include "bulk/lammps.hpp"
-#include "bulk/output.hpp"
+#include "bulk/io/lammps.hpp"
+#include "bulk/io/output.hpp"
 
 namespace stickslip::app {
 

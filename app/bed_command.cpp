@@ -9,9 +9,9 @@
 
 #include "app/bed_run.hpp"
 #include "app/commands.hpp"
-#include "bulk/bed.hpp"
-#include "bulk/lammps.hpp"
-#include "bulk/output.hpp"
+#include "bulk/bed/bed.hpp"
+#include "bulk/io/lammps.hpp"
+#include "bulk/io/output.hpp"
 #include "common/atomic_file.hpp"
 #include "stickslip/version.hpp"
 

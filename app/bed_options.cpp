@@ -11,7 +11,7 @@ Subcommand add_bed(CLI::App& app) {
                                         "contacts.csv and PNG plots");
   auto o = std::make_shared<BedOptions>();
   bed->add_option("--scene", o->scene_file, "scene file (JSON); default: the built-in paper scene "
-                                            "(= bulk/scenes/default.json)");
+                                            "(= bulk/scene/scenes/default.json)");
   bed->add_option("--out", o->out_dir, "output directory (default bed_out, or the --restart directory)");
   bed->add_option("--time", o->time, "total simulated time; scales every stage of the plan");
   bed->add_option("--set", o->settings, "override a scene key: key=value (e.g. law.mu=10, stages.1.duration=5)");

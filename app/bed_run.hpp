@@ -9,8 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bulk/bed.hpp"
-#include "bulk/output.hpp"
+#include "bulk/bed/bed.hpp"
+#include "bulk/bed/engines.hpp"
+#include "bulk/io/output.hpp"
 
 namespace stickslip::app {
 

@@ -60,7 +60,7 @@ Subcommand add_bed(CLI::App& app);
 int run_bed(const Provenance& inv, const BedOptions& options);
 
 // `stickslip analyze --lammps`: a LAMMPS run of an exported deck read back into the outputs of
-// `stickslip bed` (analyze_command.cpp; bulk/lammps.hpp).
+// `stickslip bed` (analyze_command.cpp; bulk/io/lammps.hpp).
 struct AnalyzeOptions {
   std::string lammps;                    // --lammps DECK_OR_DIR
   std::optional<std::string> scene_file; // --scene (default: the deck's own)

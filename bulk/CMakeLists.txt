@@ -1,13 +1,18 @@
-# bulk/ — the vibrofluidized-bed DEM of the reference paper (issue 4): scene, neighbour search,
-# the time step over contact::LsdLaw, sampling, per-contact records, checkpoints, outputs.
-add_library(stickslip_bulk scene.cpp particles.cpp neighbor.cpp contacts.cpp contact_log.cpp sampler.cpp bed.cpp
-            soft_engine.cpp event_engine.cpp engines.cpp checkpoint.cpp output.cpp
-            lammps_export.cpp lammps_analysis.cpp)
-target_link_libraries(stickslip_bulk PUBLIC stickslip_event stickslip_collision stickslip_contact stickslip_common
-                      nlohmann_json::nlohmann_json GSL::gsl)
-target_compile_definitions(stickslip_bulk PRIVATE STICKSLIP_BULK_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# bulk/ — the vibrofluidized bed of the reference paper (bulk/README.md), one library per folder, each
+# using only the folders before it in this list (its includes run downwards only):
+#   scene/     the scene as data: defaults, JSON, --set, validation
+#   sampling/  the sampler (profiles, energies), per-contact records and the run's contact log
+#   run/       the seam between a run and its dynamics: the engine interface, the stage clock and
+#              grid, the particle state, the checkpoint byte format
+#   soft/      the soft-sphere DEM engine and its neighbour list
+#   event/     the event-driven engine: flight and contact prediction, the calendar
+#   bed/       the run itself (Bed: stage plan, blow-up checks, checkpoints), the engine factory and
+#              the memory estimate
+#   io/        the run's output files, plots, LAMMPS export and analysis
+foreach(part scene sampling run soft event bed io)
+  add_subdirectory(${part})
+endforeach()
 
-# bulk/event — kernels of the event-driven (hard-sphere) bed: exact free flight, first contact with
-# the vibrating bottom wall, the top wall and between two spheres, and the event calendar.
-add_library(stickslip_event event/prediction.cpp event/calendar.cpp)
-target_link_libraries(stickslip_event PUBLIC stickslip_contact nlohmann_json::nlohmann_json)
+# The whole of bulk/, for the app and the tests.
+add_library(stickslip_bulk INTERFACE)
+target_link_libraries(stickslip_bulk INTERFACE stickslip_bulk_io)

@@ -14,7 +14,7 @@
 #include "app/impact_request.hpp"
 #include "app/table_request.hpp"
 #include "arguments.hpp"
-#include "bulk/output.hpp"
+#include "bulk/io/output.hpp"
 #include "common/parameter_error.hpp"
 #include "interrupt.hpp"
 
@@ -159,7 +159,7 @@ py::dict table(const py::dict& args, const std::string& command, const py::objec
   return out;
 }
 
-// Scenes travel as their JSON text (bulk/scene.hpp's mapping); the Python Scene holds it.
+// Scenes travel as their JSON text (bulk/scene/scene.hpp's mapping); the Python Scene holds it.
 std::string scene_json(const std::optional<std::string>& path) {
   const std::vector<std::string> none;
   return app::scene_json_with_settings(path, none).dump();

@@ -1,14 +1,17 @@
 include(GoogleTest)
 function(stickslip_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE stickslip_collision GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 stickslip_test(test_contact contact/test_lsd_parameters.cpp contact/test_lsd_law.cpp)
+target_link_libraries(test_contact PRIVATE stickslip_contact)
 stickslip_test(test_collision collision/test_reference.cpp collision/test_table.cpp
                collision/test_extremes.cpp collision/test_outcome.cpp collision/test_collision_map.cpp)
+target_link_libraries(test_collision PRIVATE stickslip_collision)
 stickslip_test(test_cvode collision/test_cvode.cpp)
+target_link_libraries(test_cvode PRIVATE stickslip_collision)
 # The calibration library (collision/calibration.hpp): synthetic recovery, coverage, refusals, time step.
 stickslip_test(test_calibration collision/test_calibration.cpp)
 target_link_libraries(test_calibration PRIVATE stickslip_calibration GSL::gsl)  # gsl_cdf: Student t rates
@@ -39,12 +42,16 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_references.py ${PROJECT_SOURCE_DIR})
   add_test(NAME docs_references_checker_finds_planted_errors
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_references.py --self-test)
+  # Includes run downwards only between the folders (scripts/check_layers.py has the order).
+  add_test(NAME includes_run_downwards
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME includes_checker_finds_planted_errors
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
 endif()
 
-# bulk/event: prediction kernels and calendar of the event-driven bed (stickslip_bulk only for the
-# check that the event wall is the scene's wall).
+# bulk/event: prediction kernels and calendar of the event-driven bed.
 add_executable(test_event_prediction bulk/test_event_prediction.cpp)
-target_link_libraries(test_event_prediction PRIVATE stickslip_event stickslip_bulk GTest::gtest_main)
+target_link_libraries(test_event_prediction PRIVATE stickslip_event GTest::gtest_main)
 gtest_discover_tests(test_event_prediction DISCOVERY_TIMEOUT 60)
 
 # tests/app: the stickslip executable driven as a user would (cli_runner.hpp: argument vector, exit

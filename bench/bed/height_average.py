@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """K = KE_T/KE_R of a bed run recomputed from its profiles.csv with the product's height average
-(bulk/sampler.cpp height_average): the mean over the populated bins below h whose upper edge lies
+(bulk/sampling/sampler.cpp height_average): the mean over the populated bins below h whose upper edge lies
 above R = d/2 (a bin entirely below R holds only centres overlapping the base, i.e. soft contacts in
 progress). For runs made before that rule (their summary.json counted the bin below R).
 

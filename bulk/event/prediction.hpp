@@ -25,7 +25,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "bulk/scene.hpp"
+#include "bulk/scene/scene.hpp"
 #include "contact/vec3.hpp"
 
 namespace stickslip::bulk::event {

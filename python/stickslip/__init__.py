@@ -103,7 +103,7 @@ def table(*, kappa=None, mu=None, e_n=None, angles=None, angle_range=None, paper
 class Scene:
     """A bed scene (bulk/README.md "Scene"): a scene file or the built-in paper scene, with settings.
 
-    Scene()                 the built-in scene (= bulk/scenes/default.json)
+    Scene()                 the built-in scene (= bulk/scene/scenes/default.json)
     Scene("my.json")        a scene file on top of the defaults (`stickslip bed --scene`)
     scene.set("law.mu", 10) `--set law.mu=10`: a dotted key, an unknown one refused by name
     scene.to_dict(), Scene.from_dict(d)

@@ -140,7 +140,7 @@ def long_scene(checkpoints):
 
 
 def leftovers(tmp_path):
-    """The files in tmp_path but the lock files DIR.lock, which `stickslip bed` leaves too (bulk/output.hpp)."""
+    """The files in tmp_path but the lock files DIR.lock, which `stickslip bed` leaves too (bulk/io/output.hpp)."""
     return [n for n in files_in(tmp_path) if not n.endswith(".lock")]
 
 

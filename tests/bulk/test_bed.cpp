@@ -14,10 +14,10 @@
 #include <numbers>
 #include <nlohmann/json.hpp>
 
-#include "bulk/bed.hpp"
+#include "bulk/bed/bed.hpp"
 #include "first_difference.hpp"
-#include "bulk/output.hpp"
-#include "bulk/sampler.hpp"
+#include "bulk/io/output.hpp"
+#include "bulk/sampling/sampler.hpp"
 
 namespace stickslip::bulk {
 namespace {
@@ -40,7 +40,7 @@ Scene small_scene(double mu, double e_n, double amplitude, double duration, doub
 }
 
 TEST(BedScene, DefaultFileIsTheBuiltInDefault) {
-  const Scene file = load_scene(std::string(STICKSLIP_SOURCE_DIR) + "/bulk/scenes/default.json");
+  const Scene file = load_scene(std::string(STICKSLIP_SOURCE_DIR) + "/bulk/scene/scenes/default.json");
   EXPECT_EQ(to_json(file), to_json(default_scene()));
   EXPECT_EQ(file.particle_count(), 1600);
 }
@@ -195,6 +195,23 @@ TEST(BedRun, RestartContinuesBitwiseIdentically) {
   EXPECT_TRUE(resumed.run({}, {}));
   EXPECT_GT(full.contact_records().size(), 10u);
   EXPECT_EQ(first_difference(full.serialize(), resumed.serialize()), -1);
+}
+
+// A record of the run holds its own samples: continuing the run (and asking for the samples again)
+// does not change a record taken earlier.
+TEST(BedRun, ARecordTakenMidRunKeepsItsSamples) {
+  Scene s = small_scene(0.5, 0.9, 0.5, 1.0);
+  Bed bed(s);
+  EXPECT_FALSE(bed.run({}, {}, 0.5));
+  const RunRecord early = record_of(bed);
+  const long samples = early.sampler.samples;
+  const std::vector<double> acc = early.sampler.acc;
+  ASSERT_GT(samples, 0);
+  EXPECT_TRUE(bed.run({}, {}));
+  const RunRecord late = record_of(bed);
+  EXPECT_GT(late.sampler.samples, samples);
+  EXPECT_EQ(early.sampler.samples, samples);
+  EXPECT_EQ(early.sampler.acc, acc);
 }
 
 TEST(BedRun, CorruptCheckpointIsRefused) {

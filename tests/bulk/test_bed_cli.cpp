@@ -16,8 +16,8 @@
 #include <sstream>
 #include <thread>
 
-#include "bulk/bed.hpp"
-#include "bulk/output.hpp"
+#include "bulk/bed/bed.hpp"
+#include "bulk/io/output.hpp"
 #include "cli_runner.hpp"
 
 namespace stickslip::bulk {

@@ -7,8 +7,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "bulk/bed.hpp"
-#include "bulk/soft_engine.hpp"
+#include "bulk/bed/bed.hpp"
+#include "bulk/soft/soft_engine.hpp"
 #include "collision/integrators.hpp"
 
 namespace stickslip::bulk {

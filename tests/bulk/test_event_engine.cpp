@@ -1,4 +1,4 @@
-// The event-driven engine of the bed (bulk/event_engine.hpp): conservation laws, closed-form
+// The event-driven engine of the bed (bulk/event/event_engine.hpp): conservation laws, closed-form
 // bouncers, inelastic collapse, restart, and agreement with the soft DEM on a small scene.
 #include <gtest/gtest.h>
 
@@ -6,10 +6,11 @@
 #include <array>
 #include <cmath>
 
-#include "bulk/bed.hpp"
+#include "bulk/bed/bed.hpp"
+#include "bulk/bed/engines.hpp"
 #include "first_difference.hpp"
-#include "bulk/event_engine.hpp"
-#include "bulk/sampler.hpp"
+#include "bulk/event/event_engine.hpp"
+#include "bulk/sampling/sampler.hpp"
 
 namespace stickslip::bulk {
 namespace {

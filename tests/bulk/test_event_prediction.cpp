@@ -13,7 +13,7 @@
 
 #include "bulk/event/calendar.hpp"
 #include "bulk/event/prediction.hpp"
-#include "bulk/scene.hpp"
+#include "bulk/scene/scene.hpp"
 
 namespace stickslip::bulk::event {
 namespace {

@@ -1,4 +1,4 @@
-// The LAMMPS read-back (bulk/lammps.hpp): text dumps refused by file and line, and contacts of
+// The LAMMPS read-back (bulk/io/lammps.hpp): text dumps refused by file and line, and contacts of
 // hand-made frames measured as the bed's own records.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "bulk/lammps.hpp"
+#include "bulk/io/lammps.hpp"
 
 namespace stickslip::bulk {
 namespace {

@@ -8,7 +8,7 @@
 #include <memory>
 #include <utility>
 
-#include "bulk/neighbor.hpp"
+#include "bulk/soft/neighbor.hpp"
 
 namespace stickslip::bulk {
 namespace {

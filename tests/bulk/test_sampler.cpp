@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "bulk/sampler.hpp"
+#include "bulk/sampling/sampler.hpp"
 
 namespace stickslip::bulk {
 namespace {

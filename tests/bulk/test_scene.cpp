@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bulk/scene.hpp"
+#include "bulk/scene/scene.hpp"
 
 namespace {
 using namespace stickslip;

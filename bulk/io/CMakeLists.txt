@@ -1,0 +1,3 @@
+add_library(stickslip_bulk_io output.cpp lammps_export.cpp lammps_analysis.cpp)
+target_link_libraries(stickslip_bulk_io PUBLIC stickslip_bed stickslip_common nlohmann_json::nlohmann_json)
+target_compile_definitions(stickslip_bulk_io PRIVATE STICKSLIP_PLOT_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
