@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
-#include "collision/calibration.hpp"
+#include "collision/calibration/calibration.hpp"
 #include "common/atomic_file.hpp"
 #include "common/plot.hpp"
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "collision/impact.hpp"
-#include "collision/table.hpp"
+#include "collision/solver/impact.hpp"
+#include "collision/tables/table.hpp"
 #include "common/provenance.hpp"
 
 namespace CLI {
@@ -88,7 +88,7 @@ Subcommand add_sweep(CLI::App& app);
 int run_sweep(const Provenance& inv, const SweepOptions& options);
 
 // `stickslip calibrate`: LSD parameters fitted to measured restitution (calibrate_command.cpp;
-// collision/calibration.hpp; docs/calibration.md).
+// collision/calibration/calibration.hpp; docs/calibration.md).
 struct CalibrateOptions {
   std::string data, contact = "wall", fit, fix, bounds, end = "overlap", out;
   double dt_tolerance = 0.01, max_steps_per_tc = 1e4, k_n = 1e8, mass = 1.0, diameter = 1.0;

@@ -1,7 +1,7 @@
 // `stickslip impact`'s options into the solver's inputs and its JSON (impact_request.hpp).
 #include "app/impact_request.hpp"
 
-#include "collision/impact_json.hpp"
+#include "collision/solver/impact_json.hpp"
 
 namespace stickslip::app {
 

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "collision/impact.hpp"
+#include "collision/solver/impact.hpp"
 #include "common/provenance.hpp"
 
 namespace stickslip::app {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "collision/table.hpp"
+#include "collision/tables/table.hpp"
 
 namespace stickslip::app {
 

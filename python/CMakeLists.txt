@@ -41,7 +41,7 @@ target_link_libraries(stickslip_python PRIVATE stickslip_app)
 # The static libraries the module links go into a shared object: position-independent, and still
 # inlined within each library as the executable's are (no interposition of their own functions).
 foreach(lib stickslip_app stickslip_bulk_io stickslip_bed stickslip_soft stickslip_event stickslip_run stickslip_sampling
-            stickslip_scene stickslip_collision stickslip_contact)
+            stickslip_scene stickslip_tables stickslip_impact stickslip_contact)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
 endforeach()

@@ -6,7 +6,7 @@ Usage: python3 scripts/check_layers.py [ROOT]       (ROOT defaults to the reposi
 
 The folders, lowest first (each may include itself and any folder of a lower rank; folders of the
 same rank are siblings and may not include each other):
-  common < contact < collision < bulk/scene < bulk/sampling < bulk/run < {bulk/soft, bulk/event}
+  common < contact < collision/solver < {collision/tables, collision/calibration} < bulk/scene < bulk/sampling < bulk/run < {bulk/soft, bulk/event}
   < bulk/bed < bulk/io < app < python
 The libraries of CMake follow the same order (one target per folder), so a header-level include
 upwards would be a dependency cycle that the linker does not see.
@@ -20,16 +20,18 @@ import tempfile
 RANKS = {
     "common": 0,
     "contact": 1,
-    "collision": 2,
-    "bulk/scene": 3,
-    "bulk/sampling": 4,
-    "bulk/run": 5,
-    "bulk/soft": 6,
-    "bulk/event": 6,
-    "bulk/bed": 7,
-    "bulk/io": 8,
-    "app": 9,
-    "python": 10,
+    "collision/solver": 2,
+    "collision/tables": 3,
+    "collision/calibration": 3,
+    "bulk/scene": 4,
+    "bulk/sampling": 5,
+    "bulk/run": 6,
+    "bulk/soft": 7,
+    "bulk/event": 7,
+    "bulk/bed": 8,
+    "bulk/io": 9,
+    "app": 10,
+    "python": 11,
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 
@@ -81,7 +83,7 @@ def self_test():
         write("bulk/run/engine.hpp", '#include "bulk/scene/scene.hpp"\n')  # downwards: fine
         write("bulk/scene/scene.cpp", '#include "bulk/bed/bed.hpp"\n')  # upwards
         write("bulk/soft/soft_engine.cpp", '#include "bulk/event/calendar.hpp"\n')  # sibling
-        write("collision/impact.cpp", '#include "collision/outcome.hpp"\n#include <vector>\n')  # own folder
+        write("collision/solver/impact.cpp", '#include "collision/solver/outcome.hpp"\n#include <vector>\n')  # own folder
         got = problems(root)
         ok = (len(got) == 2 and got[0].startswith("bulk/scene/scene.cpp:1:") and "above it" in got[0]
               and got[1].startswith("bulk/soft/soft_engine.cpp:1:") and "sibling" in got[1])

@@ -10,7 +10,7 @@ of ROOT that skips build*/ and .git) for
       (relative to the linking file), and a #anchor into a .md file must name one of its headings
       (GitHub's heading slugs); URLs are not followed;
   (b) backticked repository paths such as `bulk/README.md`, `docs/model.md#closed-forms`,
-      `tables/beta_reference.csv`, and bare ones in comments and text (docs/model.md#worked-examples):
+      `data/tables/beta_reference.csv`, and bare ones in comments and text (docs/model.md#worked-examples):
       a path counts when its first directory exists in the tree or, for bare paths, when it starts
       with a top-level directory and ends in a known extension; it must resolve relative to the
       file or to ROOT;

@@ -12,7 +12,7 @@ stickslip_test(test_collision collision/test_reference.cpp collision/test_table.
 target_link_libraries(test_collision PRIVATE stickslip_collision)
 stickslip_test(test_cvode collision/test_cvode.cpp)
 target_link_libraries(test_cvode PRIVATE stickslip_collision)
-# The calibration library (collision/calibration.hpp): synthetic recovery, coverage, refusals, time step.
+# The calibration library (collision/calibration/calibration.hpp): synthetic recovery, coverage, refusals, time step.
 stickslip_test(test_calibration collision/test_calibration.cpp)
 target_link_libraries(test_calibration PRIVATE stickslip_calibration GSL::gsl)  # gsl_cdf: Student t rates
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bulk/sampling/sampler.hpp"
-#include "collision/outcome.hpp"
+#include "collision/solver/outcome.hpp"
 #include "stickslip/version.hpp"
 
 namespace stickslip::bulk {

@@ -1,7 +1,7 @@
 #pragma once
 // The event-driven engine of the bed (bulk/README.md "Event-driven engine"): hard spheres on exact
 // parabolic flights under gravity, each collision applied instantly through the scene's collision
-// map — e_n(γ), β(γ) of the LSD law from the impact solver (collision/collision_map.hpp) — which
+// map — e_n(γ), β(γ) of the LSD law from the impact solver (collision/tables/collision_map.hpp) — which
 // is exactly what a binary LSD collision does in the limit k_n → ∞ (frozen normal), where the
 // soft DEM spends almost all of its steps on free flight.
 //
@@ -27,7 +27,7 @@
 #include "bulk/run/engine.hpp"
 #include "bulk/event/calendar.hpp"
 #include "bulk/event/prediction.hpp"
-#include "collision/collision_map.hpp"
+#include "collision/tables/collision_map.hpp"
 
 namespace stickslip::bulk {
 

@@ -15,7 +15,7 @@
 #include "bulk/sampling/contact_log.hpp"
 #include "bulk/run/particles.hpp"
 #include "bulk/scene/scene.hpp"
-#include "collision/impact.hpp"
+#include "collision/solver/impact.hpp"
 
 namespace stickslip::bulk {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bulk/scene/scene.hpp"
-#include "collision/impact.hpp"
+#include "collision/solver/impact.hpp"
 
 namespace stickslip::bulk {
 

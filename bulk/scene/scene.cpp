@@ -1,7 +1,7 @@
 #include "bulk/scene/scene.hpp"
 
-#include "collision/collision_map.hpp"
-#include "collision/integrators.hpp"
+#include "collision/tables/collision_map.hpp"
+#include "collision/solver/integrators.hpp"
 
 #include <cstdio>
 #include <algorithm>

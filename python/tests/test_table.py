@@ -15,7 +15,7 @@ from conftest import run_cli
 KW = dict(kappa=[2 / 7, 0.75], mu=[0.5, 10], e_n=0.95, angles=np.array([1.0, 30.0, 60.0, 80.0]), contact=["pair", "wall"])
 OPTIONS = ["--kappa", repr(2 / 7), "0.75", "--mu", "0.5", "10", "--en", "0.95", "--angles", "1", "30", "60", "80",
            "--contact", "pair", "wall"]
-# write_table_csv's row format, column by column (collision/table.cpp).
+# write_table_csv's row format, column by column (collision/tables/table.cpp).
 FORMATS = ["%.10g", "%.10g", "%.10g", "%s", "%s", "%.15g", "%.12g", "%.12g", "%.4g", "%.4g", "%s", "%.8g", "%.10g"]
 
 

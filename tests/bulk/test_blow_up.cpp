@@ -9,7 +9,7 @@
 
 #include "bulk/bed/bed.hpp"
 #include "bulk/soft/soft_engine.hpp"
-#include "collision/integrators.hpp"
+#include "collision/solver/integrators.hpp"
 
 namespace stickslip::bulk {
 namespace {

@@ -1,7 +1,7 @@
 // Shared by the collision tests: an impact setup from its parameters, and the seven worked
 // examples of docs/model.md#worked-examples (an independent exact solution, printed to 6 digits).
 #pragma once
-#include "collision/impact.hpp"
+#include "collision/solver/impact.hpp"
 #include "contact/lsd_parameters.hpp"
 
 namespace stickslip::collision::testing_data {

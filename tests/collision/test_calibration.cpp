@@ -11,8 +11,8 @@
 #include <random>
 #include <sstream>
 
-#include "collision/calibration.hpp"
-#include "collision/least_squares.hpp"
+#include "collision/calibration/calibration.hpp"
+#include "collision/calibration/least_squares.hpp"
 
 namespace {
 using namespace stickslip;

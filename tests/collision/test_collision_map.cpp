@@ -11,8 +11,8 @@
 #include <numbers>
 #include <random>
 
-#include "collision/collision_map.hpp"
-#include "collision/table.hpp"
+#include "collision/tables/collision_map.hpp"
+#include "collision/tables/table.hpp"
 #include "stickslip/version.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "collision/impact.hpp"
+#include "collision/solver/impact.hpp"
 #include "tests/collision/impact_fixtures.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "collision/impact.hpp"
+#include "collision/solver/impact.hpp"
 
 namespace {
 using namespace stickslip;

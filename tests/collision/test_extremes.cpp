@@ -5,8 +5,8 @@
 #include <limits>
 #include <tuple>
 
-#include "collision/impact.hpp"
-#include "collision/integrators.hpp"
+#include "collision/solver/impact.hpp"
+#include "collision/solver/integrators.hpp"
 
 namespace {
 using namespace stickslip;

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "collision/outcome.hpp"
+#include "collision/solver/outcome.hpp"
 #include "tests/collision/impact_fixtures.hpp"
 
 namespace {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "collision/impact.hpp"
+#include "collision/solver/impact.hpp"
 #include "tests/collision/impact_fixtures.hpp"
 
 namespace {

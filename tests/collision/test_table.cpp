@@ -9,8 +9,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "collision/lookup.hpp"
-#include "collision/table.hpp"
+#include "collision/tables/lookup.hpp"
+#include "collision/tables/table.hpp"
 
 namespace {
 using namespace stickslip;

@@ -282,7 +282,7 @@ TEST(FullStick, SlipOscillatesAtTangentialFrequency) {
 }
 
 // The same oscillation with the history advanced by the evaluator itself (dt > 0), in the
-// velocity-Verlet arrangement DEM codes use (collision/verlet.cpp): half kick, history += v_s dt,
+// velocity-Verlet arrangement DEM codes use (collision/solver/verlet.cpp): half kick, history += v_s dt,
 // force, half kick. For a harmonic oscillator that scheme is Störmer–Verlet, whose frequency is
 // exactly (2/dt) asin(ω_t dt/2); the measured period must match that, not just ω_t to O(dt²).
 TEST(FullStick, EvaluatorHistoryUpdateIsStormerVerlet) {
@@ -671,7 +671,7 @@ TEST(Symmetry, SwappingTheBodiesMirrorsTheResult) {
 // ---- energy ------------------------------------------------------------------------------------
 
 // e_n = 1, μ = 0: the contact is a linear spring, so the kinetic energy after a whole impact must
-// equal the one before. Fixed-step velocity Verlet (as in collision/verlet.cpp) does not conserve
+// equal the one before. Fixed-step velocity Verlet (as in collision/solver/verlet.cpp) does not conserve
 // the energy E = KE + ½k_nδ² during the contact but, for a linear spring, exactly conserves the
 // modified energy E_h = KE + ½k_nδ²(1 − (ω_0 dt/2)²); E and E_h differ by at most (ω_0 dt)²/4 of
 // E, and coincide at δ = 0. So the only error left after the impact comes from the two steps that

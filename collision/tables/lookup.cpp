@@ -1,0 +1,101 @@
+#include "collision/tables/lookup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace stickslip::collision {
+
+struct BetaLookup::Entry {
+  Key key;
+  AngleSeries series;
+};
+
+BetaLookup::BetaLookup() = default;
+BetaLookup::BetaLookup(BetaLookup&&) noexcept = default;
+BetaLookup& BetaLookup::operator=(BetaLookup&&) noexcept = default;
+BetaLookup::~BetaLookup() = default;
+
+BetaLookup BetaLookup::from_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read beta table " + path);
+  struct Nodes {
+    Key key;
+    std::vector<double> angle, beta, e_n;
+    std::vector<Regime> regime;
+  };
+  BetaLookup lookup;
+  std::string line;
+  std::vector<std::string> header;
+  std::map<std::tuple<double, double, double, int, int>, Nodes> by_key;
+  long line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      lookup.metadata_ += line + '\n';
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (header.empty()) {
+      header = f;
+      continue;
+    }
+    auto col = [&](const char* name) -> const std::string& {
+      const auto it = std::find(header.begin(), header.end(), name);
+      if (it == header.end()) throw std::runtime_error(path + ": no column " + name);
+      const auto i = static_cast<std::size_t>(it - header.begin());
+      if (i >= f.size()) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": short row");
+      return f[i];
+    };
+    try {
+      Key k{std::stod(col("kappa")), std::stod(col("mu")), std::stod(col("e_n_target")),
+            contact::end_rule_from_string(col("end_rule")), contact::contact_kind_from_string(col("contact"))};
+      Nodes& s = by_key[{k.kappa, k.mu, k.e_n, static_cast<int>(k.end_rule), static_cast<int>(k.contact)}];
+      s.key = k;
+      s.angle.push_back(std::stod(col("angle_deg")));
+      s.beta.push_back(std::stod(col("beta")));
+      s.e_n.push_back(std::stod(col("e_n")));
+      s.regime.push_back(regime_from_string(col("regime")));
+    } catch (const std::invalid_argument&) {  // std::stod and contact::ParameterError
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": malformed row");
+    }
+  }
+  for (auto& [tuple, s] : by_key) {
+    try {
+      lookup.series_.push_back(std::make_unique<Entry>(
+          Entry{s.key, AngleSeries::from_node_regimes(std::move(s.angle), std::move(s.e_n), std::move(s.beta), s.regime)}));
+    } catch (const std::invalid_argument& e) {
+      std::ostringstream msg;
+      msg << path << ": series kappa=" << s.key.kappa << " mu=" << s.key.mu << " e_n=" << s.key.e_n << " "
+          << contact::to_string(s.key.contact) << ": " << e.what();
+      throw std::runtime_error(msg.str());
+    }
+  }
+  if (lookup.series_.empty()) throw std::runtime_error(path + ": no rows");
+  return lookup;
+}
+
+const AngleSeries& BetaLookup::series(const Key& k) const {
+  auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
+  for (const auto& s : series_)
+    if (close(s->key.kappa, k.kappa) && close(s->key.mu, k.mu) && close(s->key.e_n, k.e_n) &&
+        s->key.end_rule == k.end_rule && s->key.contact == k.contact)
+      return s->series;
+  std::ostringstream msg;
+  msg << "kappa=" << k.kappa << " mu=" << k.mu << " e_n=" << k.e_n << " end_rule=" << contact::to_string(k.end_rule)
+      << " contact=" << contact::to_string(k.contact);
+  throw contact::ParameterError("table series", msg.str(), "a (kappa, mu, e_n, end_rule, contact) present in the table");
+}
+
+double BetaLookup::beta(const Key& key, double angle_deg) const { return series(key).beta(angle_deg); }
+double BetaLookup::e_n(const Key& key, double angle_deg) const { return series(key).e_n(angle_deg); }
+std::size_t BetaLookup::series_count() const { return series_.size(); }
+const std::string& BetaLookup::metadata() const { return metadata_; }
+
+}  // namespace stickslip::collision
