@@ -23,6 +23,7 @@ find_package(GSL 2.7 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(fmt 9 REQUIRED)
 
 
 add_subdirectory(common)

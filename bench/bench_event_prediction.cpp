@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bulk/event/prediction.hpp"
+#include "common/csv.hpp"
 
 namespace {
 using namespace stickslip;
@@ -40,9 +41,7 @@ std::vector<Bin> read_profile() {
       continue;
     }
     std::vector<double> f;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) f.push_back(cell.empty() ? 0.0 : std::stod(cell));
+    for (const std::string& cell : csv::split(line)) f.push_back(cell.empty() ? 0.0 : std::stod(cell));
     if (f.size() > 17 && f[1] > 0) bins.push_back({f[0], f[1], f[5], f[17]});
   }
   return bins;

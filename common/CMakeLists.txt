@@ -9,3 +9,4 @@ add_custom_target(stickslip_version_header
 add_library(stickslip_common INTERFACE)
 add_dependencies(stickslip_common stickslip_version_header)
 target_include_directories(stickslip_common INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR})
+target_link_libraries(stickslip_common INTERFACE fmt::fmt)  # every string the code formats: {fmt}

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(cmake g++ make git
           libsundials-dev libgsl-dev libbenchmark-dev libgtest-dev
-          libcli11-dev nlohmann-json3-dev libomp-dev python3-matplotlib
+          libcli11-dev nlohmann-json3-dev libfmt-dev libomp-dev python3-matplotlib
           libopenmpi-dev openmpi-bin
           python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest  # the Python module (docs/python.md)
           lammps)  # LAMMPS: the engine for beds beyond one machine (README "Engines: which one when")

@@ -5,6 +5,8 @@ function(stickslip_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+stickslip_test(test_common common/test_csv.cpp)
+target_link_libraries(test_common PRIVATE stickslip_common)
 stickslip_test(test_contact contact/test_lsd_parameters.cpp contact/test_lsd_law.cpp)
 target_link_libraries(test_contact PRIVATE stickslip_contact)
 stickslip_test(test_collision collision/test_reference.cpp collision/test_table.cpp

@@ -2,6 +2,7 @@
 
 #include "bulk/bed/engines.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -88,9 +89,8 @@ void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock
   }
   sum += kinetic;
   const Stage& stage = scene.stages[std::min<int>(clock.stage, static_cast<int>(scene.stages.size()) - 1)];
-  char where[160];
-  std::snprintf(where, sizeof where, "at t = %.9g (stage %s, dt = t_c/%g)", clock.time, stage.name.c_str(),
-                stage.steps_per_tc);
+  const std::string where = fmt::format("at t = {:.9g} (stage {}, dt = t_c/{:g})", clock.time, stage.name,
+                                        stage.steps_per_tc);
   const std::string cause =
       "; likely cause: the time step is too large for k_n (a particle pressed by several contacts at once "
       "needs more steps_per_tc than one contact's stability limit) or k_n is too small for these speeds";
@@ -100,10 +100,9 @@ void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock
       const char* what[3] = {"position", "velocity", "spin"};
       for (int k = 0; k < 3; ++k)
         if (!isfinite(c[k]))
-          throw BlowUp("the bed blew up " + std::string(where) + ": particle " + std::to_string(i) + " has a " +
-                       what[k] + " that is not finite" + cause);
+          throw BlowUp(fmt::format("the bed blew up {}: particle {} has a {} that is not finite{}", where, i, what[k], cause));
     }
-    throw BlowUp("the bed blew up " + std::string(where) + ": the kinetic energy is not finite" + cause);
+    throw BlowUp(fmt::format("the bed blew up {}: the kinetic energy is not finite{}", where, cause));
   }
   const double u = scene.velocity_unit();
   const double height = scene.top_wall_height - scene.wall_min();
@@ -113,12 +112,9 @@ void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock
     int fastest = 0;
     for (int i = 1; i < p.size(); ++i)
       if (norm2(p.velocity[i]) > norm2(p.velocity[fastest])) fastest = i;
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  ": the mean kinetic energy per particle %.6g exceeds %g m(U^2/2 + g H) = %.6g, the fastest "
-                  "particle %d has |v| = %.6g",
-                  mean, kBlowUpEnergyFactor, bound, fastest, norm(p.velocity[fastest]));
-    throw BlowUp("the bed blew up " + std::string(where) + text + cause);
+    throw BlowUp(fmt::format("the bed blew up {}: the mean kinetic energy per particle {:.6g} exceeds {:g} m(U^2/2 + g H) = "
+                             "{:.6g}, the fastest particle {} has |v| = {:.6g}{}",
+                             where, mean, kBlowUpEnergyFactor, bound, fastest, norm(p.velocity[fastest]), cause));
   }
 }
 

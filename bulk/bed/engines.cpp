@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -64,18 +65,14 @@ void require_memory(const Scene& scene, std::uint64_t available) {
   const MemoryPart& top = *std::max_element(parts.begin(), parts.end(),
                                             [](const MemoryPart& a, const MemoryPart& b) { return a.bytes < b.bytes; });
   const std::string key = top.key;
-  char what[160];
-  if (key == "number_density")
-    std::snprintf(what, sizeof what, "N = Nd^2 L^2 = %ld spheres", scene.particle_count());
-  else if (key == "top_wall_height")
-    std::snprintf(what, sizeof what, "%.3g profile bins of bin_width %g up to H in %d blocks",
-                  std::ceil((scene.top_wall_height - scene.wall_min()) / scene.bin_width) + 1.0, scene.bin_width,
-                  scene.blocks);
-  else
-    std::snprintf(what, sizeof what, "%ld stored contact records", scene.max_contact_records);
-  char text[320];
-  std::snprintf(text, sizeof text, "a scene within the %.3g GB this process may use: %s need about %.3g GB (engine %s)",
-                available / 1e9, what, 2 * top.bytes / 1e9, std::string(to_string(scene.engine)).c_str());
+  const std::string what =
+      key == "number_density"    ? fmt::format("N = Nd^2 L^2 = {} spheres", scene.particle_count())
+      : key == "top_wall_height" ? fmt::format("{:.3g} profile bins of bin_width {:g} up to H in {} blocks",
+                                               std::ceil((scene.top_wall_height - scene.wall_min()) / scene.bin_width) + 1.0,
+                                               scene.bin_width, scene.blocks)
+                                 : fmt::format("{} stored contact records", scene.max_contact_records);
+  const std::string text = fmt::format("a scene within the {:.3g} GB this process may use: {} need about {:.3g} GB (engine {})",
+                                       available / 1e9, what, 2 * top.bytes / 1e9, to_string(scene.engine));
   const double value = key == "number_density"    ? scene.number_density
                        : key == "top_wall_height" ? scene.top_wall_height
                                                   : static_cast<double>(scene.max_contact_records);

@@ -1,9 +1,9 @@
 #include "bulk/sampling/contact_record.hpp"
 
-#include <charconv>
+#include "common/csv.hpp"
+
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string_view>
@@ -88,68 +88,75 @@ void set_energies(ContactRecord& rec, const collision::EnergyTerms& e, double sp
   rec.delta_rotational = e.delta_rotational * to_paper;
 }
 
-const char* contact_csv_header() {
-  return "i,j,kind,t_start,t_end,nx,ny,nz,"
-         "pre_vix,pre_viy,pre_viz,pre_vjx,pre_vjy,pre_vjz,pre_wix,pre_wiy,pre_wiz,pre_wjx,pre_wjy,pre_wjz,"
-         "post_vix,post_viy,post_viz,post_vjx,post_vjy,post_vjz,post_wix,post_wiy,post_wiz,post_wjx,post_wjy,post_wjz,"
-         "speed,impact_angle_deg,e_n,beta,binary,regime,sliding_fraction,delta_E,delta_E_tr,delta_E_rot,E_exch,Theta,delta_E_tangential";
+namespace {
+// The columns of contacts.csv (common/csv.hpp): %d, %.9g and %.6f; an undefined value (the event
+// engine's sliding_fraction, Θ without a loss) is an empty cell, as in profiles.csv.
+csv::Columns<ContactRecord> contact_columns() {
+  using csv::Buffer;
+  using R = ContactRecord;
+  csv::Columns<R> c = {
+      {"i", [](Buffer& o, const R& r) { csv::integer(o, r.i); }},
+      {"j", [](Buffer& o, const R& r) { csv::integer(o, r.j); }},
+      {"kind", [](Buffer& o, const R& r) { csv::text(o, r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall")); }},
+      {"t_start", [](Buffer& o, const R& r) { csv::general(o, r.t_start, 9); }},
+      {"t_end", [](Buffer& o, const R& r) { csv::general(o, r.t_end, 9); }},
+      {"nx", [](Buffer& o, const R& r) { csv::general(o, r.normal.x, 9); }},
+      {"ny", [](Buffer& o, const R& r) { csv::general(o, r.normal.y, 9); }},
+      {"nz", [](Buffer& o, const R& r) { csv::general(o, r.normal.z, 9); }},
+  };
+  // pre_vix … post_wjz: the pre- and post-collision v_i, v_j, ω_i, ω_j, component by component.
+  static constexpr std::string_view kStates[2] = {"pre", "post"}, kVectors[4] = {"vi", "vj", "wi", "wj"},
+                                    kAxes[3] = {"x", "y", "z"};
+  for (int s = 0; s < 2; ++s)
+    for (int v = 0; v < 4; ++v)
+      for (int k = 0; k < 3; ++k) {
+        const std::string name = std::string(kStates[s]) + "_" + std::string(kVectors[v]) + std::string(kAxes[k]);
+        c.push_back({name, [s, v, k](Buffer& o, const R& r) {
+                       const collision::BodyState& b = s == 0 ? r.pre : r.post;
+                       const Vec3* vectors[4] = {&b.v_i, &b.v_j, &b.omega_i, &b.omega_j};
+                       const Vec3& x = *vectors[v];
+                       csv::general(o, k == 0 ? x.x : k == 1 ? x.y : x.z, 9);
+                     }});
+      }
+  const csv::Columns<R> tail = {
+      {"speed", [](Buffer& o, const R& r) { csv::general(o, r.speed, 9); }},
+      {"impact_angle_deg", [](Buffer& o, const R& r) { csv::fixed(o, r.impact_angle_deg, 6); }},
+      {"e_n", [](Buffer& o, const R& r) { csv::general(o, r.e_n, 9); }},
+      {"beta", [](Buffer& o, const R& r) { csv::general(o, r.beta, 9); }},
+      {"binary", [](Buffer& o, const R& r) { csv::integer(o, r.binary ? 1 : 0); }},
+      {"regime", [](Buffer& o, const R& r) { csv::text(o, collision::to_string(r.regime)); }},
+      {"sliding_fraction", [](Buffer& o, const R& r) { csv::fixed(o, r.sliding_fraction, 6); }},
+      {"delta_E", [](Buffer& o, const R& r) { csv::general(o, r.delta_E, 9); }},
+      {"delta_E_tr", [](Buffer& o, const R& r) { csv::general(o, r.delta_translational, 9); }},
+      {"delta_E_rot", [](Buffer& o, const R& r) { csv::general(o, r.delta_rotational, 9); }},
+      {"E_exch", [](Buffer& o, const R& r) { csv::general(o, r.exchange, 9); }},
+      {"Theta", [](Buffer& o, const R& r) { csv::general(o, r.theta, 9); }},
+      {"delta_E_tangential", [](Buffer& o, const R& r) { csv::general(o, r.delta_E_tangential, 9); }},
+  };
+  c.insert(c.end(), tail.begin(), tail.end());
+  return c;
 }
 
-namespace {
-// One CSV row built with std::to_chars: the same text as printf's %.9g (general, 9 digits), %.6f
-// and %d, several times faster than fprintf (contacts.csv was most of an event-engine run's time).
-class RowText {
- public:
-  // An undefined value (the event engine's sliding_fraction, Θ without a loss) is an empty cell, as
-  // in profiles.csv, never nan or inf.
-  void general9(double x) {
-    if (std::isfinite(x)) put(std::to_chars(p_, end(), x, std::chars_format::general, 9));
-  }
-  void fixed6(double x) {
-    if (std::isfinite(x)) put(std::to_chars(p_, end(), x, std::chars_format::fixed, 6));
-  }
-  void integer(int x) { put(std::to_chars(p_, end(), x)); }
-  void text(std::string_view s) {
-    if (s.size() > static_cast<std::size_t>(end() - p_)) throw std::length_error("contacts.csv row too long");
-    std::memcpy(p_, s.data(), s.size());
-    p_ += s.size();
-  }
-  void comma() { text(","); }
-  void write(std::FILE* f) const { std::fwrite(buf_, 1, static_cast<std::size_t>(p_ - buf_), f); }
-
- private:
-  char* end() { return buf_ + sizeof buf_; }
-  void put(std::to_chars_result r) {
-    if (r.ec != std::errc()) throw std::length_error("contacts.csv row too long");
-    p_ = r.ptr;
-  }
-  char buf_[4096];  // a row holds 46 fields; %.6f of the largest double is 316 characters
-  char* p_ = buf_;
-};
+const csv::Columns<ContactRecord>& columns() {
+  static const csv::Columns<ContactRecord> c = contact_columns();
+  return c;
+}
 }  // namespace
 
+const char* contact_csv_header() {
+  static const std::string h = [] {
+    std::string text = csv::header(columns());
+    text.pop_back();  // the newline
+    return text;
+  }();
+  return h.c_str();
+}
+
 void write_contact_row(std::FILE* f, const ContactRecord& r) {
-  RowText row;
-  row.integer(r.i);
-  row.comma();
-  row.integer(r.j);
-  row.comma();
-  row.text(r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall"));
-  for (double x : {r.t_start, r.t_end, r.normal.x, r.normal.y, r.normal.z}) row.comma(), row.general9(x);
-  for (const collision::BodyState* s : {&r.pre, &r.post})
-    for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j})
-      for (double x : {v->x, v->y, v->z}) row.comma(), row.general9(x);
-  row.comma(), row.general9(r.speed);
-  row.comma(), row.fixed6(r.impact_angle_deg);
-  row.comma(), row.general9(r.e_n);
-  row.comma(), row.general9(r.beta);
-  row.comma(), row.integer(r.binary ? 1 : 0);
-  row.comma(), row.text(collision::to_string(r.regime));
-  row.comma(), row.fixed6(r.sliding_fraction);
-  for (double x : {r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta, r.delta_E_tangential})
-    row.comma(), row.general9(x);
-  row.text("\n");
-  row.write(f);
+  thread_local csv::Buffer row;
+  row.clear();
+  csv::append_row(row, columns(), r);
+  std::fwrite(row.data(), 1, row.size(), f);
 }
 
 }  // namespace stickslip::bulk

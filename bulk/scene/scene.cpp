@@ -4,6 +4,7 @@
 #include "collision/solver/integrators.hpp"
 
 #include <cstdio>
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -348,11 +349,10 @@ void validate_step_count(const Scene& s, std::size_t i) {
   if (st.duration <= 0) return;
   const double dt = s.dt(st), steps = st.duration / dt;
   if (steps >= 0.5 && steps <= kMaxStageSteps) return;
-  char text[320];
-  std::snprintf(text, sizeof text,
-                "a contact time t_c = %.3g that makes stage %zu (%s, duration %g) %.3g steps of dt = t_c/%g; "
-                "the soft engine needs [1, %.0e] steps per stage",
-                s.contact_time(), i, st.name.c_str(), st.duration, steps, st.steps_per_tc, kMaxStageSteps);
+  const std::string text =
+      fmt::format("a contact time t_c = {:.3g} that makes stage {} ({}, duration {:g}) {:.3g} steps of dt = t_c/{:g}; "
+                  "the soft engine needs [1, {:.0e}] steps per stage",
+                  s.contact_time(), i, st.name, st.duration, steps, st.steps_per_tc, kMaxStageSteps);
   throw ParameterError("law.k_n", s.law.k_n, text);
 }
 

@@ -1,5 +1,6 @@
 #include "bulk/soft/soft_engine.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -52,12 +53,9 @@ StageGrid SoftEngine::grid(int stage) const {
 
 namespace {
 std::string blow_up_cause(const Scene& s) {
-  char text[200];
-  std::snprintf(text, sizeof text,
-                "; likely cause: the step is too large for k_n = %g (steps_per_tc too small) or k_n is too small for "
-                "these impact speeds (overlap ~ v_n/omega_0)",
-                s.law.k_n);
-  return text;
+  return fmt::format("; likely cause: the step is too large for k_n = {:g} (steps_per_tc too small) or k_n is too "
+                     "small for these impact speeds (overlap ~ v_n/omega_0)",
+                     s.law.k_n);
 }
 }  // namespace
 
@@ -65,11 +63,9 @@ void SoftEngine::report_deep_overlap() const {
   const std::string other = deep_overlap_j_ >= 0            ? "particle " + std::to_string(deep_overlap_j_)
                             : deep_overlap_j_ == kBottomWall ? std::string("the bottom wall")
                                                              : std::string("the top wall");
-  char text[256];
-  std::snprintf(text, sizeof text, "the bed blew up at t = %.9g: particle %d overlaps %s by %.4g d (more than %g d)",
-                deep_overlap_t_, deep_overlap_i_, other.c_str(), deep_overlap_ / scene_.law.diameter,
-                kMaxOverlapFraction);
-  throw BlowUp(text + blow_up_cause(scene_));
+  throw BlowUp(fmt::format("the bed blew up at t = {:.9g}: particle {} overlaps {} by {:.4g} d (more than {:g} d){}",
+                           deep_overlap_t_, deep_overlap_i_, other, deep_overlap_ / scene_.law.diameter,
+                           kMaxOverlapFraction, blow_up_cause(scene_)));
 }
 
 void SoftEngine::check_overlaps(double t) {
@@ -90,10 +86,10 @@ void SoftEngine::check_positions(double t) const {
   for (int i = 0; i < n_; ++i) {
     const Vec3& x = x_[i];
     if (std::isfinite(x.x) && std::isfinite(x.y) && x.z >= z_lo && x.z <= z_hi) continue;
-    char text[256];
-    std::snprintf(text, sizeof text, "the bed blew up at t = %.9g: particle %d is at (%g, %g, %g), %s", t, i, x.x, x.y,
-                  x.z, std::isfinite(x.x + x.y + x.z) ? "outside the box between the walls" : "not a finite position");
-    throw BlowUp(text + blow_up_cause(scene_));
+    throw BlowUp(fmt::format("the bed blew up at t = {:.9g}: particle {} is at ({:g}, {:g}, {:g}), {}{}", t, i, x.x, x.y,
+                             x.z,
+                             std::isfinite(x.x + x.y + x.z) ? "outside the box between the walls" : "not a finite position",
+                             blow_up_cause(scene_)));
   }
 }
 
@@ -455,15 +451,13 @@ std::string SoftEngine::integrator() const {
 }
 
 std::string SoftEngine::time_step_text() const {
-  std::ostringstream o;
-  o.precision(10);
+  std::string o;
   for (std::size_t i = 0; i < scene_.stages.size(); ++i) {
     const Stage& st = scene_.stages[i];
-    if (i) o << "; ";
-    o << st.name << ": dt = t_c/" << st.steps_per_tc << " = " << scene_.dt(st) << " for " << st.duration
-      << (st.sample ? " (sampled)" : "");
+    fmt::format_to(std::back_inserter(o), "{}{}: dt = t_c/{:.10g} = {:.10g} for {:.10g}{}", i ? "; " : "", st.name,
+                   st.steps_per_tc, scene_.dt(st), st.duration, st.sample ? " (sampled)" : "");
   }
-  return o.str();
+  return o;
 }
 
 collision::IntegratorSettings SoftEngine::map_integrator(contact::ContactKind kind) const {

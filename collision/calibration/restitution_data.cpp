@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "common/csv.hpp"
 #include "common/parameter_error.hpp"
 #include "contact/lsd_parameters.hpp"
 
@@ -32,11 +33,8 @@ std::string trim(std::string_view s) {
 }
 
 std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  std::vector<std::string> cells = csv::split(line);
+  for (std::string& c : cells) c = trim(c);
   return cells;
 }
 

@@ -1,5 +1,7 @@
 #include "collision/tables/lookup.hpp"
 
+#include "common/csv.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -28,44 +30,23 @@ BetaLookup BetaLookup::from_csv(const std::string& path) {
     std::vector<Regime> regime;
   };
   BetaLookup lookup;
-  std::string line;
-  std::vector<std::string> header;
   std::map<std::tuple<double, double, double, int, int>, Nodes> by_key;
-  long line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      lookup.metadata_ += line + '\n';
-      continue;
-    }
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (header.empty()) {
-      header = f;
-      continue;
-    }
-    auto col = [&](const char* name) -> const std::string& {
-      const auto it = std::find(header.begin(), header.end(), name);
-      if (it == header.end()) throw std::runtime_error(path + ": no column " + name);
-      const auto i = static_cast<std::size_t>(it - header.begin());
-      if (i >= f.size()) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": short row");
-      return f[i];
-    };
+  csv::Reader rows(in, path);
+  while (rows.next()) {
     try {
-      Key k{std::stod(col("kappa")), std::stod(col("mu")), std::stod(col("e_n_target")),
-            contact::end_rule_from_string(col("end_rule")), contact::contact_kind_from_string(col("contact"))};
+      Key k{std::stod(rows["kappa"]), std::stod(rows["mu"]), std::stod(rows["e_n_target"]),
+            contact::end_rule_from_string(rows["end_rule"]), contact::contact_kind_from_string(rows["contact"])};
       Nodes& s = by_key[{k.kappa, k.mu, k.e_n, static_cast<int>(k.end_rule), static_cast<int>(k.contact)}];
       s.key = k;
-      s.angle.push_back(std::stod(col("angle_deg")));
-      s.beta.push_back(std::stod(col("beta")));
-      s.e_n.push_back(std::stod(col("e_n")));
-      s.regime.push_back(regime_from_string(col("regime")));
+      s.angle.push_back(std::stod(rows["angle_deg"]));
+      s.beta.push_back(std::stod(rows["beta"]));
+      s.e_n.push_back(std::stod(rows["e_n"]));
+      s.regime.push_back(regime_from_string(rows["regime"]));
     } catch (const std::invalid_argument&) {  // std::stod and contact::ParameterError
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": malformed row");
+      throw std::runtime_error(path + ":" + std::to_string(rows.line()) + ": malformed row");
     }
   }
+  lookup.metadata_ = rows.comments();
   for (auto& [tuple, s] : by_key) {
     try {
       lookup.series_.push_back(std::make_unique<Entry>(

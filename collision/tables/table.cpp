@@ -1,6 +1,7 @@
 #include "collision/tables/table.hpp"
 
 #include "collision/solver/integrators.hpp"
+#include "common/csv.hpp"
 
 #include <omp.h>
 
@@ -278,38 +279,70 @@ void write_metadata(std::ostream& out, const Table& t, const Provenance& meta, c
 }
 }  // namespace
 
+namespace {
+// The columns of each file (common/csv.hpp: a header and its rows from one list).
+const csv::Columns<TableRow>& table_columns() {
+  using csv::Buffer;
+  static const csv::Columns<TableRow> columns = {
+      {"kappa", [](Buffer& o, const TableRow& r) { csv::general(o, r.kappa, 10); }},
+      {"mu", [](Buffer& o, const TableRow& r) { csv::general(o, r.mu, 10); }},
+      {"e_n_target", [](Buffer& o, const TableRow& r) { csv::general(o, r.e_n_target, 10); }},
+      {"end_rule", [](Buffer& o, const TableRow& r) { csv::text(o, contact::to_string(r.end_rule)); }},
+      {"contact", [](Buffer& o, const TableRow& r) { csv::text(o, contact::to_string(r.contact)); }},
+      {"angle_deg", [](Buffer& o, const TableRow& r) { csv::general(o, r.angle_deg, 15); }},
+      {"e_n", [](Buffer& o, const TableRow& r) { csv::general(o, r.e_n, 12); }},
+      {"beta", [](Buffer& o, const TableRow& r) { csv::general(o, r.beta, 12); }},
+      {"e_n_phase_std", [](Buffer& o, const TableRow& r) { csv::general(o, r.e_n_phase_std, 4); }},
+      {"beta_phase_std", [](Buffer& o, const TableRow& r) { csv::general(o, r.beta_phase_std, 4); }},
+      {"regime", [](Buffer& o, const TableRow& r) { csv::text(o, to_string(r.regime)); }},
+      {"sliding_fraction", [](Buffer& o, const TableRow& r) { csv::general(o, r.sliding_fraction, 8); }},
+      {"contact_duration_over_tc", [](Buffer& o, const TableRow& r) { csv::general(o, r.contact_duration_over_tc, 10); }},
+  };
+  return columns;
+}
+
+const csv::Columns<SeriesSummary>& series_columns() {
+  using csv::Buffer;
+  static const csv::Columns<SeriesSummary> columns = {
+      {"kappa", [](Buffer& o, const SeriesSummary& s) { csv::general(o, s.kappa, 10); }},
+      {"mu", [](Buffer& o, const SeriesSummary& s) { csv::general(o, s.mu, 10); }},
+      {"e_n_target", [](Buffer& o, const SeriesSummary& s) { csv::general(o, s.e_n_target, 10); }},
+      {"end_rule", [](Buffer& o, const SeriesSummary& s) { csv::text(o, contact::to_string(s.end_rule)); }},
+      {"contact", [](Buffer& o, const SeriesSummary& s) { csv::text(o, contact::to_string(s.contact)); }},
+      {"gross_sliding_fraction", [](Buffer& o, const SeriesSummary& s) { csv::fixed(o, s.gross_sliding_fraction, 8); }},
+      {"sticking_fraction", [](Buffer& o, const SeriesSummary& s) { csv::fixed(o, s.sticking_fraction, 8); }},
+      {"regimes",
+       [](Buffer& o, const SeriesSummary& s) {
+         for (std::size_t i = 0; i < s.regimes.size(); ++i) csv::text(o, i ? ";" : ""), csv::text(o, to_string(s.regimes[i]));
+       }},
+      {"boundaries_deg",
+       [](Buffer& o, const SeriesSummary& s) {
+         for (std::size_t i = 0; i < s.boundaries_deg.size(); ++i) csv::text(o, i ? ";" : ""), csv::fixed(o, s.boundaries_deg[i], 9);
+       }},
+  };
+  return columns;
+}
+
+template <class Row>
+void write_rows(std::ostream& out, const csv::Columns<Row>& columns, const std::vector<Row>& rows) {
+  out << csv::header(columns);
+  csv::Buffer buf;
+  for (const Row& r : rows) {
+    buf.clear();
+    csv::append_row(buf, columns, r);
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+  }
+}
+}  // namespace
+
 void write_table_csv(std::ostream& out, const Table& t, const Provenance& meta) {
   write_metadata(out, t, meta, "beta table");
-  out << "kappa,mu,e_n_target,end_rule,contact,angle_deg,e_n,beta,e_n_phase_std,beta_phase_std,regime,"
-         "sliding_fraction,contact_duration_over_tc\n";
-  char buf[512];
-  for (const auto& r : t.rows) {
-    std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%s,%s,%.15g,%.12g,%.12g,%.4g,%.4g,%s,%.8g,%.10g\n", r.kappa, r.mu,
-                  r.e_n_target, std::string(contact::to_string(r.end_rule)).c_str(),
-                  std::string(contact::to_string(r.contact)).c_str(), r.angle_deg, r.e_n, r.beta, r.e_n_phase_std,
-                  r.beta_phase_std, std::string(to_string(r.regime)).c_str(), r.sliding_fraction,
-                  r.contact_duration_over_tc);
-    out << buf;
-  }
+  write_rows(out, table_columns(), t.rows);
 }
 
 void write_series_csv(std::ostream& out, const Table& t, const Provenance& meta) {
   write_metadata(out, t, meta, "regime boundaries");
-  out << "kappa,mu,e_n_target,end_rule,contact,gross_sliding_fraction,sticking_fraction,regimes,boundaries_deg\n";
-  char buf[256];
-  for (const auto& s : t.series) {
-    std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%s,%s,%.8f,%.8f,", s.kappa, s.mu, s.e_n_target,
-                  std::string(contact::to_string(s.end_rule)).c_str(), std::string(contact::to_string(s.contact)).c_str(),
-                  s.gross_sliding_fraction, s.sticking_fraction);
-    out << buf;
-    for (std::size_t i = 0; i < s.regimes.size(); ++i) out << (i ? ";" : "") << to_string(s.regimes[i]);
-    out << ',';
-    for (std::size_t i = 0; i < s.boundaries_deg.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%s%.9f", i ? ";" : "", s.boundaries_deg[i]);
-      out << buf;
-    }
-    out << '\n';
-  }
+  write_rows(out, series_columns(), t.series);
 }
 
 }  // namespace stickslip::collision
