@@ -21,6 +21,12 @@ EndRule end_rule_from_string(std::string_view s) {
   throw ParameterError("end_rule", std::string(s), "overlap | force");
 }
 
+DampingInput damping_input_from_string(std::string_view s) {
+  if (s == "restitution") return DampingInput::restitution;
+  if (s == "gamma_per_unit_mass") return DampingInput::gamma_per_unit_mass;
+  throw ParameterError("damping_input", std::string(s), "restitution | gamma_per_unit_mass");
+}
+
 ContactKind contact_kind_from_string(std::string_view s) {
   if (s == "pair") return ContactKind::pair;
   if (s == "wall") return ContactKind::wall;

@@ -27,6 +27,7 @@ std::string_view to_string(DampingInput d);
 std::string_view to_string(ContactKind k);
 EndRule end_rule_from_string(std::string_view s);          // throws ParameterError
 ContactKind contact_kind_from_string(std::string_view s);  // throws ParameterError
+DampingInput damping_input_from_string(std::string_view s);  // throws ParameterError
 
 // The one refusal type of the code base (common/parameter_error.hpp), under its old name.
 using ParameterError = stickslip::ParameterError;

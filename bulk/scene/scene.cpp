@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -70,23 +71,44 @@ Scene default_scene() {
   return s;
 }
 
-std::string_view to_string(WallMotion m) { return m == WallMotion::sine ? "sine" : "wiggle"; }
-std::string_view to_string(EngineKind e) { return e == EngineKind::soft ? "soft" : "event"; }
-std::string_view to_string(EventMap m) { return m == EventMap::reference ? "reference" : "verlet"; }
-
 namespace {
 
-WallMotion wall_motion_from_string(const std::string& s) {
-  if (s == "sine") return WallMotion::sine;
-  if (s == "wiggle") return WallMotion::wiggle;
-  throw ParameterError("wall_motion", s, "sine | wiggle");
+// The scene's own enums as (value, name) tables: to_string and the parsing of a scene file both
+// read them, and a refusal lists the allowed names.
+template <class E>
+struct EnumName {
+  E value;
+  std::string_view name;
+};
+constexpr EnumName<WallMotion> kWallMotions[] = {{WallMotion::sine, "sine"}, {WallMotion::wiggle, "wiggle"}};
+constexpr EnumName<EngineKind> kEngines[] = {{EngineKind::soft, "soft"}, {EngineKind::event, "event"}};
+constexpr EnumName<EventMap> kEventMaps[] = {{EventMap::reference, "reference"}, {EventMap::verlet, "verlet"}};
+
+template <class E, std::size_t N>
+std::string_view name_of(const EnumName<E> (&names)[N], E value) {
+  for (const auto& n : names)
+    if (n.value == value) return n.name;
+  return "?";
 }
 
-contact::DampingInput damping_input_from_string(const std::string& s) {
-  if (s == "restitution") return contact::DampingInput::restitution;
-  if (s == "gamma_per_unit_mass") return contact::DampingInput::gamma_per_unit_mass;
-  throw ParameterError("law.damping_input", s, "restitution | gamma_per_unit_mass");
+// Parses `text` as one of `names`; throws ParameterError(key, text, "a | b").
+template <class E, std::size_t N>
+E parse_enum(const EnumName<E> (&names)[N], const std::string& key, const std::string& text) {
+  std::string allowed;
+  for (const auto& n : names) {
+    if (text == n.name) return n.value;
+    allowed += (allowed.empty() ? "" : " | ") + std::string(n.name);
+  }
+  throw ParameterError(key, text, allowed);
 }
+
+}  // namespace
+
+std::string_view to_string(WallMotion m) { return name_of(kWallMotions, m); }
+std::string_view to_string(EngineKind e) { return name_of(kEngines, e); }
+std::string_view to_string(EventMap m) { return name_of(kEventMaps, m); }
+
+namespace {
 
 // Reads j[key] into out, as strictly as --set: nlohmann's get<> would truncate 10.5 to an int and
 // wrap −5 to a huge unsigned.
@@ -120,50 +142,151 @@ void reject_unknown(const json& j, const json& known, const std::string& prefix)
       throw ParameterError(prefix + it.key(), it.value().dump(), "a known scene key (see bulk/README.md)");
 }
 
+// One key of the scene JSON and how its value is written and read: the one list of fields that
+// to_json and scene_from_json both walk (in this order, which is also the order of refusals).
+template <class Owner>
+struct Field {
+  const char* key;
+  std::function<json(const Owner&)> write;
+  // Reads the key from the enclosing object `j` (absent: the value stays); `prefix` ("law.",
+  // "stages.0.") makes the name of a refusal the key as written in the scene.
+  std::function<void(const json& j, Owner&, const std::string& prefix)> read;
+};
+
+// A number, integer, bool or string member, reached by `get` (a generic lambda returning a reference).
+template <class Owner, class Get>
+Field<Owner> value_field(const char* key, Get get) {
+  return {key, [get](const Owner& o) { return json(get(o)); },
+          [key, get](const json& j, Owner& o, const std::string& prefix) { read(j, key, get(o), prefix); }};
+}
+
+// An enum member written as its name; `parse` throws ParameterError, renamed to the scene key.
+template <class Owner, class Get, class ToString, class Parse>
+Field<Owner> enum_field(const char* key, Get get, ToString name, Parse parse) {
+  return {key, [get, name](const Owner& o) { return json(std::string(name(get(o)))); },
+          [key, get, parse](const json& j, Owner& o, const std::string& prefix) {
+            if (!j.contains(key)) return;
+            std::string text;
+            read(j, key, text, prefix);
+            try {
+              get(o) = parse(text);
+            } catch (const ParameterError& e) {
+              throw e.renamed(prefix + key);
+            }
+          }};
+}
+
+template <class E, std::size_t N>
+auto scene_enum(const EnumName<E> (&names)[N]) {
+  return [&names](const std::string& text) { return parse_enum(names, "", text); };
+}
+
+const std::vector<Field<Scene>>& top_fields() {
+  static const std::vector<Field<Scene>> fields = {
+      value_field<Scene>("number_density", [](auto& s) -> auto& { return s.number_density; }),
+      value_field<Scene>("base_length", [](auto& s) -> auto& { return s.base_length; }),
+      value_field<Scene>("amplitude", [](auto& s) -> auto& { return s.amplitude; }),
+      value_field<Scene>("frequency", [](auto& s) -> auto& { return s.frequency; }),
+      enum_field<Scene>("wall_motion", [](auto& s) -> auto& { return s.wall_motion; },
+                        [](WallMotion m) { return to_string(m); }, scene_enum(kWallMotions)),
+      value_field<Scene>("top_wall_height", [](auto& s) -> auto& { return s.top_wall_height; }),
+      value_field<Scene>("gravity", [](auto& s) -> auto& { return s.gravity; }),
+  };
+  return fields;
+}
+
+// The keys after "law" and before "stages", and those after "stages".
+const std::vector<Field<Scene>>& engine_fields() {
+  static const std::vector<Field<Scene>> fields = {
+      enum_field<Scene>("tc_contact", [](auto& s) -> auto& { return s.tc_contact; },
+                        [](contact::ContactKind k) { return contact::to_string(k); },
+                        [](const std::string& t) { return contact::contact_kind_from_string(t); }),
+      enum_field<Scene>("engine", [](auto& s) -> auto& { return s.engine; }, [](EngineKind e) { return to_string(e); },
+                        scene_enum(kEngines)),
+      enum_field<Scene>("event_map", [](auto& s) -> auto& { return s.event_map; },
+                        [](EventMap m) { return to_string(m); }, scene_enum(kEventMaps)),
+      value_field<Scene>("event_map_steps_per_tc", [](auto& s) -> auto& { return s.event_map_steps_per_tc; }),
+      value_field<Scene>("event_table", [](auto& s) -> auto& { return s.event_table; }),
+  };
+  return fields;
+}
+
+const std::vector<Field<Scene>>& sampling_fields() {
+  static const std::vector<Field<Scene>> fields = {
+      value_field<Scene>("sample_interval", [](auto& s) -> auto& { return s.sample_interval; }),
+      value_field<Scene>("bin_width", [](auto& s) -> auto& { return s.bin_width; }),
+      value_field<Scene>("blocks", [](auto& s) -> auto& { return s.blocks; }),
+      value_field<Scene>("bed_height", [](auto& s) -> auto& { return s.bed_height; }),
+      value_field<Scene>("fit_min_fraction", [](auto& s) -> auto& { return s.fit_min_fraction; }),
+      value_field<Scene>("fit_min_count", [](auto& s) -> auto& { return s.fit_min_count; }),
+      value_field<Scene>("max_contact_records", [](auto& s) -> auto& { return s.max_contact_records; }),
+      value_field<Scene>("seed", [](auto& s) -> auto& { return s.seed; }),
+      value_field<Scene>("initial_spacing", [](auto& s) -> auto& { return s.initial_spacing; }),
+      value_field<Scene>("initial_speed", [](auto& s) -> auto& { return s.initial_speed; }),
+      value_field<Scene>("initial_energy_ratio", [](auto& s) -> auto& { return s.initial_energy_ratio; }),
+      value_field<Scene>("skin", [](auto& s) -> auto& { return s.skin; }),
+      value_field<Scene>("checkpoint_interval", [](auto& s) -> auto& { return s.checkpoint_interval; }),
+  };
+  return fields;
+}
+
+// The keys of "law" (γ_n of the wall is the scene's, the rest the contact law's).
+const std::vector<Field<Scene>>& law_fields() {
+  static const std::vector<Field<Scene>> fields = {
+      value_field<Scene>("k_n", [](auto& s) -> auto& { return s.law.k_n; }),
+      value_field<Scene>("kappa", [](auto& s) -> auto& { return s.law.kappa; }),
+      value_field<Scene>("e_n", [](auto& s) -> auto& { return s.law.e_n; }),
+      value_field<Scene>("mu", [](auto& s) -> auto& { return s.law.mu; }),
+      value_field<Scene>("gamma_t_ratio", [](auto& s) -> auto& { return s.law.gamma_t_ratio; }),
+      enum_field<Scene>("end_rule", [](auto& s) -> auto& { return s.law.end_rule; },
+                        [](contact::EndRule r) { return contact::to_string(r); },
+                        [](const std::string& t) { return contact::end_rule_from_string(t); }),
+      enum_field<Scene>("damping_input", [](auto& s) -> auto& { return s.law.damping_input; },
+                        [](contact::DampingInput d) { return contact::to_string(d); },
+                        [](const std::string& t) { return contact::damping_input_from_string(t); }),
+      value_field<Scene>("gamma_n", [](auto& s) -> auto& { return s.law.gamma_n; }),
+      value_field<Scene>("gamma_n_wall", [](auto& s) -> auto& { return s.gamma_n_wall; }),
+      value_field<Scene>("mass", [](auto& s) -> auto& { return s.law.mass; }),
+      value_field<Scene>("diameter", [](auto& s) -> auto& { return s.law.diameter; }),
+  };
+  return fields;
+}
+
+const std::vector<Field<Stage>>& stage_fields() {
+  static const std::vector<Field<Stage>> fields = {
+      value_field<Stage>("name", [](auto& s) -> auto& { return s.name; }),
+      value_field<Stage>("duration", [](auto& s) -> auto& { return s.duration; }),
+      value_field<Stage>("steps_per_tc", [](auto& s) -> auto& { return s.steps_per_tc; }),
+      value_field<Stage>("sample", [](auto& s) -> auto& { return s.sample; }),
+  };
+  return fields;
+}
+
+template <class Owner>
+void write_fields(json& j, const std::vector<Field<Owner>>& fields, const Owner& o) {
+  for (const auto& f : fields) j[f.key] = f.write(o);
+}
+template <class Owner>
+void read_fields(const json& j, const std::vector<Field<Owner>>& fields, Owner& o, const std::string& prefix) {
+  for (const auto& f : fields) f.read(j, o, prefix);
+}
+
 }  // namespace
 
 json to_json(const Scene& s) {
-  json law = {{"k_n", s.law.k_n},
-              {"kappa", s.law.kappa},
-              {"e_n", s.law.e_n},
-              {"mu", s.law.mu},
-              {"gamma_t_ratio", s.law.gamma_t_ratio},
-              {"end_rule", std::string(contact::to_string(s.law.end_rule))},
-              {"damping_input", std::string(contact::to_string(s.law.damping_input))},
-              {"gamma_n", s.law.gamma_n},
-              {"gamma_n_wall", s.gamma_n_wall},
-              {"mass", s.law.mass},
-              {"diameter", s.law.diameter}};
-  json stages = json::array();
-  for (const auto& st : s.stages)
-    stages.push_back({{"name", st.name}, {"duration", st.duration}, {"steps_per_tc", st.steps_per_tc}, {"sample", st.sample}});
-  return {{"number_density", s.number_density},
-          {"base_length", s.base_length},
-          {"amplitude", s.amplitude},
-          {"frequency", s.frequency},
-          {"wall_motion", std::string(to_string(s.wall_motion))},
-          {"top_wall_height", s.top_wall_height},
-          {"gravity", s.gravity},
-          {"law", law},
-          {"tc_contact", std::string(contact::to_string(s.tc_contact))},
-          {"engine", std::string(to_string(s.engine))},
-          {"event_map", std::string(to_string(s.event_map))},
-          {"event_map_steps_per_tc", s.event_map_steps_per_tc},
-          {"event_table", s.event_table},
-          {"stages", stages},
-          {"sample_interval", s.sample_interval},
-          {"bin_width", s.bin_width},
-          {"blocks", s.blocks},
-          {"bed_height", s.bed_height},
-          {"fit_min_fraction", s.fit_min_fraction},
-          {"fit_min_count", s.fit_min_count},
-          {"max_contact_records", s.max_contact_records},
-          {"seed", s.seed},
-          {"initial_spacing", s.initial_spacing},
-          {"initial_speed", s.initial_speed},
-          {"initial_energy_ratio", s.initial_energy_ratio},
-          {"skin", s.skin},
-          {"checkpoint_interval", s.checkpoint_interval}};
+  json j = json::object(), law = json::object(), stages = json::array();
+  write_fields(j, top_fields(), s);
+  write_fields(law, law_fields(), s);
+  j["law"] = law;
+  write_fields(j, engine_fields(), s);
+  for (const Stage& st : s.stages) {
+    json stage = json::object();
+    write_fields(stage, stage_fields(), st);
+    stages.push_back(stage);
+  }
+  j["stages"] = stages;
+  write_fields(j, sampling_fields(), s);
+  return j;
 }
 
 Scene scene_from_json(const json& j) {
@@ -172,101 +295,29 @@ Scene scene_from_json(const json& j) {
   json known = to_json(s);
   known["provenance"] = nullptr;  // where a scene file came from (e.g. `stickslip calibrate`'s law.json): not read
   reject_unknown(j, known, "");
-  read(j, "number_density", s.number_density);
-  read(j, "base_length", s.base_length);
-  read(j, "amplitude", s.amplitude);
-  read(j, "frequency", s.frequency);
-  std::string text;
-  if (j.contains("wall_motion")) {
-    read(j, "wall_motion", text);
-    s.wall_motion = wall_motion_from_string(text);
-  }
-  read(j, "top_wall_height", s.top_wall_height);
-  read(j, "gravity", s.gravity);
+  read_fields(j, top_fields(), s, "");
   if (j.contains("law")) {
     const json& l = j.at("law");
     if (!l.is_object()) throw ParameterError("law", l.dump(), "a JSON object");
     reject_unknown(l, known.at("law"), "law.");
-    read(l, "k_n", s.law.k_n, "law.");
-    read(l, "kappa", s.law.kappa, "law.");
-    read(l, "e_n", s.law.e_n, "law.");
-    read(l, "mu", s.law.mu, "law.");
-    read(l, "gamma_t_ratio", s.law.gamma_t_ratio, "law.");
-    if (l.contains("end_rule")) {
-      read(l, "end_rule", text, "law.");
-      try {
-        s.law.end_rule = contact::end_rule_from_string(text);
-      } catch (const ParameterError& e) {
-        throw e.renamed("law.end_rule");
-      }
-    }
-    if (l.contains("damping_input")) {
-      read(l, "damping_input", text, "law.");
-      s.law.damping_input = damping_input_from_string(text);
-    }
-    read(l, "gamma_n", s.law.gamma_n, "law.");
-    read(l, "gamma_n_wall", s.gamma_n_wall, "law.");
-    read(l, "mass", s.law.mass, "law.");
-    read(l, "diameter", s.law.diameter, "law.");
+    read_fields(l, law_fields(), s, "law.");
   }
-  if (j.contains("tc_contact")) {
-    read(j, "tc_contact", text);
-    try {
-      s.tc_contact = contact::contact_kind_from_string(text);
-    } catch (const ParameterError& e) {
-      throw e.renamed("tc_contact");
-    }
-  }
-  if (j.contains("engine")) {
-    read(j, "engine", text);
-    if (text == "soft")
-      s.engine = EngineKind::soft;
-    else if (text == "event")
-      s.engine = EngineKind::event;
-    else
-      throw ParameterError("engine", text, "soft | event");
-  }
-  if (j.contains("event_map")) {
-    read(j, "event_map", text);
-    if (text == "reference")
-      s.event_map = EventMap::reference;
-    else if (text == "verlet")
-      s.event_map = EventMap::verlet;
-    else
-      throw ParameterError("event_map", text, "reference | verlet");
-  }
-  read(j, "event_map_steps_per_tc", s.event_map_steps_per_tc);
-  read(j, "event_table", s.event_table);
+  read_fields(j, engine_fields(), s, "");
   if (j.contains("stages")) {
     const json& st = j.at("stages");
     if (!st.is_array() || st.empty()) throw ParameterError("stages", st.dump(), "a non-empty array of stages");
     s.stages.clear();
-    const json known_stage = to_json(default_scene()).at("stages").at(0);
+    const json known_stage = known.at("stages").at(0);
     for (std::size_t i = 0; i < st.size(); ++i) {
       const std::string prefix = "stages." + std::to_string(i) + ".";
       if (!st[i].is_object()) throw ParameterError(prefix.substr(0, prefix.size() - 1), st[i].dump(), "a JSON object");
       reject_unknown(st[i], known_stage, prefix);
       Stage stage;
-      read(st[i], "name", stage.name, prefix);
-      read(st[i], "duration", stage.duration, prefix);
-      read(st[i], "steps_per_tc", stage.steps_per_tc, prefix);
-      read(st[i], "sample", stage.sample, prefix);
+      read_fields(st[i], stage_fields(), stage, prefix);
       s.stages.push_back(stage);
     }
   }
-  read(j, "sample_interval", s.sample_interval);
-  read(j, "bin_width", s.bin_width);
-  read(j, "blocks", s.blocks);
-  read(j, "bed_height", s.bed_height);
-  read(j, "fit_min_fraction", s.fit_min_fraction);
-  read(j, "fit_min_count", s.fit_min_count);
-  read(j, "max_contact_records", s.max_contact_records);
-  read(j, "seed", s.seed);
-  read(j, "initial_spacing", s.initial_spacing);
-  read(j, "initial_speed", s.initial_speed);
-  read(j, "initial_energy_ratio", s.initial_energy_ratio);
-  read(j, "skin", s.skin);
-  read(j, "checkpoint_interval", s.checkpoint_interval);
+  read_fields(j, sampling_fields(), s, "");
   return s;
 }
 
