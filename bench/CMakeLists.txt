@@ -14,6 +14,10 @@ add_executable(bench_event_prediction bench_event_prediction.cpp)
 target_link_libraries(bench_event_prediction PRIVATE stickslip_event benchmark::benchmark)
 target_compile_definitions(bench_event_prediction PRIVATE STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The event engine's core on the default scene, unsampled: collisions per second, events per collision.
+add_executable(bench_event_rate bench_event_rate.cpp)
+target_link_libraries(bench_event_rate PRIVATE stickslip_bulk)
+
 # The soft DEM and the event engine side by side on the default scene (simulated time per second).
 add_executable(bench_engines bench_engines.cpp)
 target_link_libraries(bench_engines PRIVATE stickslip_bulk)

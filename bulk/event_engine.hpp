@@ -63,6 +63,7 @@ class EventEngine final : public Engine {
 
   long collisions() const { return pair_collisions_ + wall_collisions_; }
   long tc_model_events() const { return tc_model_events_; }
+  long crossings() const { return crossings_; }
   const collision::CollisionMap& map() const { return map_; }
 
  private:
