@@ -16,8 +16,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "bulk/bed.hpp"
-#include "bulk/event_engine.hpp"
+#include "bulk/bed/bed.hpp"
+#include "bulk/event/event_engine.hpp"
 #include "stickslip/version.hpp"
 
 namespace {
