@@ -6,7 +6,8 @@ target_compile_definitions(stickslip_app PRIVATE STICKSLIP_SCRIPTS_DIR="${PROJEC
 
 # The stickslip executable: main.cpp dispatches; each subcommand registers its options in its own file.
 add_executable(stickslip main.cpp impact_command.cpp table_command.cpp precision_command.cpp bed_command.cpp
-               analyze_command.cpp bed_options.cpp sweep_command.cpp sweep_ranks.cpp calibrate_command.cpp)
+               analyze_command.cpp bed_options.cpp sweep_command.cpp sweep_ranks.cpp calibrate_command.cpp
+               number_options.cpp)
 target_link_libraries(stickslip PRIVATE stickslip_app stickslip_collision stickslip_calibration stickslip_bulk CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 set_target_properties(stickslip PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/number_options.hpp"
 #include "common/parameter_error.hpp"
 #include "stickslip/version.hpp"
 
@@ -16,11 +17,15 @@ int main(int argc, char** argv) {
   const std::vector<app::Subcommand> commands{app::add_impact(cli), app::add_table(cli), app::add_precision(cli),
                                               app::add_bed(cli), app::add_analyze(cli), app::add_sweep(cli),
                                               app::add_calibrate(cli)};
+  for (const auto& c : commands) app::refuse_unrepresentable_numbers(*c.cli);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = cli.exit(e);  // prints help, the version or the error
     return rc == 0 ? 0 : 2;      // every usage error exits 2, like a refused parameter
+  } catch (const ParameterError& e) {  // a number that underflows or overflows (app/number_options.hpp)
+    std::cerr << "stickslip: error: " << e.what() << '\n';
+    return 2;
   }
   const Provenance inv = provenance_of(argc, argv);
   try {

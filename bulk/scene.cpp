@@ -3,12 +3,14 @@
 #include "bulk/bed.hpp"
 #include "collision/collision_map.hpp"
 #include "collision/integrators.hpp"
+#include "common/json_number_check.hpp"
 
 #include <cstdio>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -275,9 +277,11 @@ Scene load_scene(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw ParameterError("scene", path, "a JSON scene file (this is a directory)");
   std::ifstream in(path);
   if (!in) throw ParameterError("scene", path, "a readable JSON scene file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  check_json_numbers(text);  // 1e-400 would parse to 0 and 1e400 be refused by the file's name only
   json j;
   try {
-    j = json::parse(in, nullptr, true, /*ignore_comments=*/true);
+    j = json::parse(text, nullptr, true, /*ignore_comments=*/true);
   } catch (const json::exception& e) {  // also out_of_range: a number beyond a double, e.g. 1e400
     throw ParameterError("scene", path, std::string("valid JSON with finite numbers (") + e.what() + ")");
   }
@@ -297,13 +301,7 @@ void apply_setting(json& scene_json, const std::string& assignment) {
   }
   // A number below the normal doubles (1e-400 parses to 0, 1e-310 to a subnormal with few digits) is
   // not the value written: refused, not run as 0 (law.mu = 1e-400 ran as mu = 0).
-  if (value.is_number_float()) {
-    const double v = value.get<double>();
-    const bool zero_written = text.find_first_of("123456789") == std::string::npos ||
-                              text.find_first_of("123456789") > text.find_first_of("eE");
-    if ((v == 0.0 && !zero_written) || (v != 0.0 && std::abs(v) < std::numeric_limits<double>::min()))
-      throw ParameterError(key, text, "0 or a number of magnitude >= 2.2250738585072014e-308 (it underflows a double)");
-  }
+  if (value.is_number_float()) require_representable(key, text, value.get<double>());
   json* node = &scene_json;
   std::stringstream path(key);
   std::string part;
@@ -337,7 +335,8 @@ void require(const std::string& name, double v, bool ok, const std::string& allo
 std::string stability_limit(double n_stable) {
   return "> " + std::to_string(n_stable) +
          " (explicit stability limit of velocity Verlet for this law: omega dt < 2(sqrt(1 + zeta^2) - zeta) "
-         "on the normal and tangential modes of pair and wall contacts)";
+         "on the normal and tangential modes of pair and wall contacts; and a contact ends only for "
+         "omega_0 dt < 2(1 - zeta), which binds as e_n -> 0)";
 }
 
 // A soft stage of duration > 0 takes duration/dt steps, dt = t_c/steps_per_tc: at least one (else the
@@ -446,12 +445,12 @@ void validate(const Scene& s, std::size_t first_stepped_stage) {
   validate_initial_energy(s);
   if (s.stages.empty()) throw ParameterError("stages", "[]", "at least one stage");
   // The explicit stability limit of velocity Verlet on one pair and one wall contact, damping
-  // included (collision::verlet_max_stable_dt, the impact solver's limit): dt = t_c/N below it.
+  // included, and the bound below which a contact still ends (collision::verlet_max_dt, the impact solver's limit): dt = t_c/N below it.
   // It is a single contact's limit; a particle pressed by several contacts at once has faster
   // modes, which the run's blow-up checks catch (Bed::run, SoftEngine).
   if (s.engine == EngineKind::event) validate_event_engine(s);
-  const double dt_stable = std::min(collision::verlet_max_stable_dt(s.coefficients(contact::ContactKind::pair)),
-                                    collision::verlet_max_stable_dt(s.coefficients(contact::ContactKind::wall)));
+  const double dt_stable = std::min(collision::verlet_max_dt(s.coefficients(contact::ContactKind::pair)),
+                                    collision::verlet_max_dt(s.coefficients(contact::ContactKind::wall)));
   const double n_stable = s.contact_time() / dt_stable;
   for (std::size_t i = 0; i < s.stages.size(); ++i) {
     const Stage& st = s.stages[i];

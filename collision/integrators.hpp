@@ -27,9 +27,22 @@ double verlet_max_stable_omega_dt(double damping_ratio);
 // γ_n) and, when μ > 0, the tangential one (mass m_eff Î/(1+Î): ω_t = ω_0 √(κ(1+Î)/Î), rate
 // γ_t (1+Î)/Î). One contact: a particle pressed by several at once has faster modes.
 double verlet_max_stable_dt(const contact::ContactCoefficients& c);
-// Smallest steps_per_tc for which velocity Verlet is stable on this contact (t_c / that dt).
+// The same scheme's normal mode oscillates, so that a contact ends (the overlap returns to zero),
+// only while its eigenvalues are complex: trace² < 4 det ⇔ (ω²dt²/2 + γdt)² < ω²dt² ⇔
+// ω dt < 2(1 − ζ). Beyond it the discrete overlap decays without changing sign, however long the
+// run, although the contact it stands for (ζ < 1 for every e_n > 0) ends at t_c = π/(ω √(1 − ζ²)).
+// The bound is below the stability one at every ζ > 0 and matters as ζ → 1: at e_n = 1e-6
+// (ζ = 0.975) it asks for N > ω t_c/(2(1 − ζ)) = 284.6 steps per t_c (≈ |ln e_n|³/π² as e_n → 0).
+double verlet_max_oscillating_omega_dt(double damping_ratio);
+// Discrete duration of the normal mode below that bound: the overlap ∝ √det^n sin(nθ) with
+// cos θ = (1 − ω²dt²/2 − γdt)/√(1 − γdt), back to zero after π/θ steps (→ ∞ at the bound).
+double verlet_normal_steps(const contact::ContactCoefficients& c, double dt);
+// Largest dt at which velocity Verlet is stable on the contact and its normal mode still ends.
+double verlet_max_dt(const contact::ContactCoefficients& c);
+// Smallest steps_per_tc for which velocity Verlet is stable on this contact and the contact ends
+// (t_c / verlet_max_dt).
 double verlet_min_steps_per_tc(const ImpactSetup& s);
-// Throws ParameterError (steps_per_tc) when settings ask velocity Verlet for an unstable step.
+// Throws ParameterError (steps_per_tc) when settings ask velocity Verlet for a step above that bound.
 void validate_verlet_stability(const ImpactSetup& s, const IntegratorSettings& settings);
 
 }  // namespace stickslip::collision

@@ -72,6 +72,15 @@ void validate(const TableGrid& g) {
   for (double m : g.mu) { probe.law.mu = m; contact::validate(probe.law); }
   for (double e : g.e_n) { probe.law.e_n = e; contact::validate(probe.law); }
   for (double a : g.angles_deg) { probe.angle_deg = a; validate(probe); }
+  // The reference solver's sample budget depends on κ, e_n and the contact (not the angle): every
+  // combination, or a later κ of the list was refused in the middle of the sweep.
+  for (auto c : g.contacts)
+    for (double k : g.kappa)
+      for (double e : g.e_n) {
+        ImpactSetup s = probe;
+        s.contact = c, s.law.kappa = k, s.law.e_n = e;
+        validate(s);
+      }
   validate(g.integrator);
   // Velocity Verlet's stability limit depends on the series (κ, μ, e_n, end rule, contact): checked
   // for each here, so that no impact of the sweep is refused in the middle of it.

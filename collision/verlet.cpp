@@ -3,6 +3,9 @@
 // The first touch falls at fraction `phase` of a step; the contact normal is frozen (impact.hpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
 
 #include "collision/integrators.hpp"
 #include "contact/lsd_law.hpp"
@@ -27,18 +30,38 @@ double verlet_max_stable_dt(const contact::ContactCoefficients& c) {
   return dt;
 }
 
+double verlet_max_oscillating_omega_dt(double damping_ratio) { return 2.0 * (1.0 - damping_ratio); }
+
+double verlet_normal_steps(const contact::ContactCoefficients& c, double dt) {
+  const double h = std::sqrt(c.k_n / c.effective_mass) * dt, g = c.gamma_n * dt;
+  const double a = 0.5 * h * h + 0.5 * g;  // 1 − trace/2
+  const double b2 = h * h - a * a;          // det − trace²/4
+  if (!(b2 > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::numbers::pi / std::atan2(std::sqrt(b2), 1.0 - a);
+}
+
+double verlet_max_dt(const contact::ContactCoefficients& c) {
+  const double omega_n = std::sqrt(c.k_n / c.effective_mass);
+  return std::min(verlet_max_stable_dt(c), verlet_max_oscillating_omega_dt(c.gamma_n / (2.0 * omega_n)) / omega_n);
+}
+
 double verlet_min_steps_per_tc(const ImpactSetup& s) {
   const auto ts = contact::timescales(s.law, s.contact);
-  return ts.contact_duration(s.law.end_rule) / verlet_max_stable_dt(contact::coefficients(s.law, s.contact));
+  return ts.contact_duration(s.law.end_rule) / verlet_max_dt(contact::coefficients(s.law, s.contact));
 }
 
 void validate_verlet_stability(const ImpactSetup& s, const IntegratorSettings& settings) {
   if (settings.integrator != Integrator::verlet) return;
   const double n_min = verlet_min_steps_per_tc(s);
-  if (settings.steps_per_tc <= n_min)
-    throw contact::ParameterError("steps_per_tc", settings.steps_per_tc,
-                                  "> " + std::to_string(n_min) +
-                                      " (explicit stability limit of velocity Verlet, omega dt < 2(sqrt(1 + zeta^2) - zeta) for the normal and tangential modes)");
+  if (settings.steps_per_tc <= n_min) {
+    const double zeta = contact::timescales(s.law, s.contact).damping_ratio;
+    throw contact::ParameterError(
+        "steps_per_tc", settings.steps_per_tc,
+        "> " + std::to_string(n_min) +
+            " (explicit stability limit of velocity Verlet, omega dt < 2(sqrt(1 + zeta^2) - zeta) for the normal and "
+            "tangential modes, and the normal mode ends only for omega_0 dt < 2(1 - zeta); e_n = " +
+            contact::ParameterError::format(s.law.e_n) + " gives zeta = " + contact::ParameterError::format(zeta) + ")");
+  }
 }
 
 void integrate_verlet(ImpactResult& r) {
@@ -59,7 +82,10 @@ void integrate_verlet(ImpactResult& r) {
     double overlap = -r.settings.phase * dt * dot(b.v_i - b.v_j, n);
     double t = -r.settings.phase * dt;
     bool started = false;
-    const long max_steps = static_cast<long>(std::ceil(50.0 * r.settings.steps_per_tc)) + 10;
+    // The overlap returns to zero after verlet_normal_steps (finite: validated above); sliding
+    // does not change the normal mode (frozen normal), so twice that is never reached.
+    const double normal_steps = verlet_normal_steps(c, dt);
+    const long max_steps = static_cast<long>(std::ceil(std::max(50.0 * r.settings.steps_per_tc, 2.0 * normal_steps))) + 10;
     auto half_kick = [&] {
       b.v_i += (0.5 * dt * inv_m) * f.force_on_i;
       b.omega_i += (0.5 * dt * inv_I) * f.torque_on_i;
@@ -101,7 +127,8 @@ void integrate_verlet(ImpactResult& r) {
       }
       half_kick();
     }
-    throw std::runtime_error("verlet impact did not end within 50 contact times");
+    throw std::runtime_error("verlet impact did not end within twice its discrete normal duration (" +
+                             std::to_string(normal_steps) + " steps)");
   });
 }
 

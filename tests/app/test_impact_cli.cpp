@@ -33,6 +33,33 @@ TEST(ImpactCli, RefusesVerletAboveTheStabilityLimit) {
   expect_refused(run_stickslip({"impact", "--integrator", "verlet", "--steps-per-tc", "1.5"}), "steps_per_tc");
 }
 
+// e_n = 1e-6 at 100 steps per t_c: velocity Verlet's normal mode is over-damped there (omega_0 dt >= 2(1 - zeta))
+// and the overlap never came back to zero ("verlet impact did not end within 50 contact times", exit 1).
+TEST(ImpactCli, RefusesAVerletStepAtWhichTheContactCannotEnd) {
+  expect_refused(run_stickslip({"impact", "--en", "1e-6", "--integrator", "verlet", "--steps-per-tc", "100"}),
+                 "parameter steps_per_tc = 100 is out of range; allowed: > 284.58");
+  const auto r = run_stickslip({"impact", "--en", "1e-6", "--integrator", "verlet", "--steps-per-tc", "300"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out).at("e_n").is_number());
+}
+
+// CLI11 read --mu 1e-400 as 0 and ran mu = 0 (exit 0), and --en 1e400 as inf (refused as "e_n = inf"):
+// a number the text does not denote is refused by the option's name, as --set and scene files refuse it.
+TEST(ImpactCli, NumbersThatUnderflowOrOverflowADoubleAreRefusedByName) {
+  expect_refused(run_stickslip({"impact", "--mu", "1e-400"}),
+                 "parameter --mu = 1e-400 is not accepted; required: 0 or a number of magnitude >= "
+                 "2.2250738585072014e-308 (it underflows a double)");
+  expect_refused(run_stickslip({"impact", "--angle", "-1e-310"}), "parameter --angle = -1e-310");
+  expect_refused(run_stickslip({"impact", "--en", "1e400"}),
+                 "parameter --en = 1e400 is not accepted; required: a number of magnitude <= 1.7976931348623157e+308 "
+                 "(it overflows a double)");
+  expect_refused(run_stickslip({"impact", "--spin-i", "0", "1e999", "0"}), "parameter --spin-i = 1e999");
+  for (const char* zero : {"0", "0.0e-400", "-0"}) {
+    const auto r = run_stickslip({"impact", "--mu", zero});
+    EXPECT_EQ(r.exit_code, 0) << zero << ": " << r.err;
+  }
+}
+
 // README: "non-finite values of any parameter are refused by name"; --gamma-n used to fall back to e_n.
 TEST(ImpactCli, RefusesNegativeOrNonFiniteGammaN) {
   expect_refused(run_stickslip({"impact", "--gamma-n", "-1"}), "gamma_n = -1");

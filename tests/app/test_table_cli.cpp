@@ -83,14 +83,32 @@ TEST(TableCli, UnboundedOrUnstableGridsAreRefusedByName) {
   EXPECT_TRUE(listing(dir).empty());
 }
 
-// A failure inside the parallel sweep is an error message, not an abort.
-TEST(TableCli, FailureInsideTheSweepIsAnErrorNotAnAbort) {
+// --kappa 0.5 1e-400 ran kappa = 0.5 and 0 (refused later as "kappa = 0", not as what was typed).
+TEST(TableCli, NumbersThatUnderflowOrOverflowADoubleAreRefusedByName) {
   const fs::path dir = fresh_test_dir();
-  const auto r = run_stickslip({"table", "--kappa", "0.75", "--mu", "0.5", "--en", "1e-9", "--angles", "30",
-                                "--integrator", "verlet", "--out", "t.csv"},
-                               dir);
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("stickslip: error:"), std::string::npos) << r.err;
+  const std::vector<std::string> base{"table", "--mu", "0.5", "--en", "0.9", "--out", "t.csv"};
+  expect_refused(run_stickslip(with(base, {"--kappa", "0.5", "1e-400", "--angles", "30"}), dir),
+                 "parameter --kappa = 1e-400 is not accepted; required: 0 or a number of magnitude");
+  expect_refused(run_stickslip(with(base, {"--kappa", "0.5", "--angles", "30", "1e400"}), dir),
+                 "parameter --angles = 1e400 is not accepted; required: a number of magnitude <= 1.7976931348623157e+308");
+  expect_refused(run_stickslip(with(base, {"--kappa", "0.5", "--angles", "30", "--rtol", "1e-330"}), dir),
+                 "parameter --rtol = 1e-330");
+  EXPECT_TRUE(listing(dir).empty());
+}
+
+// Laws that failed inside the parallel sweep (verlet at e_n = 1e-9: a rebound that never ended, exit 1;
+// a second kappa beyond the reference solver's budget: refused after "1/2 series") are refused before
+// it starts: exit 2, no progress line, nothing written.
+TEST(TableCli, LawsThatFailedInsideTheSweepAreRefusedBeforeIt) {
+  const fs::path dir = fresh_test_dir();
+  const auto verlet = run_stickslip({"table", "--kappa", "0.75", "--mu", "0.5", "--en", "1e-9", "--angles", "30",
+                                     "--integrator", "verlet", "--out", "t.csv"},
+                                    dir);
+  expect_refused(verlet, "parameter steps_per_tc = 100 is out of range; allowed: > 927.7");
+  const auto kappa = run_stickslip(
+      {"table", "--kappa", "0.75", "1e12", "--mu", "0.5", "--en", "0.9", "--angles", "30", "--out", "t.csv"}, dir);
+  expect_refused(kappa, "parameter kappa = 1e+12 is out of range");
+  EXPECT_EQ(kappa.err.find("series"), std::string::npos) << kappa.err;
   EXPECT_TRUE(listing(dir).empty());
 }
 

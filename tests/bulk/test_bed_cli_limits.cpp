@@ -54,6 +54,18 @@ TEST(BedCliLimits, EventEngineValuesThatWouldHangAreRefused) {
                   {{"engine=\"event\"", "sample_interval=1e-20"}, "sample_interval"}});
 }
 
+// Soft engine, e_n = 1e-6 at 30 steps per t_c: velocity Verlet's normal mode is over-damped (omega_0 dt >=
+// 2(1 - zeta), collision/integrators.hpp), so a contact would never end; the beta table failed with "verlet
+// impact did not end within 50 contact times" (exit 1). Refused by name, the bound in the message.
+TEST(BedCliLimits, AStepAtWhichAContactCannotEndIsRefused) {
+  expect_refused({{{"law.e_n=1e-6", "stages.0.steps_per_tc=30"}, "stages.0.steps_per_tc = 30 is out of range"}});
+  const fs::path w = fresh_test_dir();
+  const auto r = run_stickslip({"bed", "--scene", kScene, "--set", "law.e_n=1e-6", "--set", "stages.0.steps_per_tc=30",
+                                "--out", "run", "--quiet", "--no-plots"},
+                               w);
+  EXPECT_TRUE(contains(r.err, "2(1 - zeta)")) << r.err;
+}
+
 // Soft engine: k_n = 1e300 made llround(duration/dt) overflow (a negative simulated time), k_n = 1e-9
 // a dt longer than the stage (no step, simulated time 0, exit 0).
 TEST(BedCliLimits, ASoftStageOfNoStepOrOfAnOverflowingStepCountIsRefused) {
@@ -162,6 +174,32 @@ TEST(BedCliLimits, ANumberThatUnderflowsADoubleIsRefused) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "law.mu")) << r.err;
   EXPECT_TRUE(listing(w).empty());
+}
+
+// A scene file's 1e-400 parsed to 0 (law.mu = 1e-400 ran as mu = 0) and its 1e400 was refused as
+// "scene = FILE ... number overflow": both are refused by the key's dotted name, as --set refuses them,
+// and so are --time and the other floating-point options of the command line.
+TEST(BedCliLimits, ANumberOfASceneFileOrOptionThatUnderflowsOrOverflowsIsRefusedByItsKey) {
+  const fs::path w = fresh_test_dir();
+  const std::vector<std::pair<std::string, std::string>> files{
+      {R"({"law": {"mu": 1e-400}})", "parameter law.mu = 1e-400 is not accepted; required: 0 or a number of magnitude"},
+      {R"({"top_wall_height": 1e400})", "parameter top_wall_height = 1e400 is not accepted; required: a number of "
+                                        "magnitude <= 1.7976931348623157e+308 (it overflows a double)"},
+      {R"({"stages": [{"name": "a", "duration": 1, "steps_per_tc": 20, "sample": false},
+                      {"name": "b", "duration": 2.5e-324, "steps_per_tc": 20, "sample": true}]})",
+       "parameter stages.1.duration = 2.5e-324"}};
+  for (const auto& [text, message] : files) {
+    std::ofstream(w / "scene.json") << text;
+    const auto r = run_stickslip({"bed", "--scene", "scene.json", "--out", "run", "--quiet", "--no-plots"}, w);
+    EXPECT_EQ(r.exit_code, 2) << text << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << text << ": " << r.err;
+    EXPECT_FALSE(fs::exists(w / "run")) << text;
+    EXPECT_FALSE(fs::exists(w / "run.lock")) << text;
+  }
+  const auto r = run_stickslip({"bed", "--scene", kScene, "--time", "1e-400", "--out", "run", "--quiet"}, w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "parameter --time = 1e-400")) << r.err;
+  EXPECT_EQ(listing(w), std::vector<std::string>{"scene.json"});
 }
 
 // The memory check counted neither the profile bins (top_wall_height = 1e9: std::bad_alloc; 1e12:

@@ -115,6 +115,38 @@ TEST(Extremes, VerletAboveTheStabilityLimitIsRefused) {
   EXPECT_NO_THROW(solve_impact(s, verlet(1.01 * n_min)));
 }
 
+// e_n -> 0: zeta -> 1 and the contact lasts t_c = pi/(omega_0 sqrt(1 - zeta^2)) = sqrt(pi^2 + ln^2 e_n)/omega_0.
+// Velocity Verlet's normal mode oscillates only for omega_0 dt < 2(1 - zeta) (integrators.hpp): beyond it
+// the discrete overlap decays without crossing zero and the contact never ended (e_n = 1e-6 at 100 steps
+// per t_c ran 50 t_c and threw "did not end", no parameter named). Refused by name below the bound;
+// above it the contact ends after the discrete closed form pi/theta steps.
+TEST(Extremes, VerletWhoseNormalModeCannotEndIsRefusedByName) {
+  const double e_n = 1e-6, l = std::log(e_n), zeta = contact::damping_ratio_for_restitution(e_n);
+  const double n_min = std::sqrt(M_PI * M_PI + l * l) / (2.0 * (1.0 - zeta));  // omega_0 t_c / (2(1 - zeta))
+  auto s = base(0.75, 0.5, e_n, 0.0);
+  EXPECT_NEAR(verlet_min_steps_per_tc(s) / n_min, 1.0, 1e-12);
+  EXPECT_NEAR(n_min, 284.58, 0.01);
+  for (double n : {30.0, 100.0, 0.999 * n_min}) {
+    try {
+      solve_impact(s, verlet(n, 0.0));
+      FAIL() << "N = " << n << " accepted";
+    } catch (const contact::ParameterError& e) {
+      EXPECT_EQ(e.name(), "steps_per_tc");
+      EXPECT_NE(std::string(e.what()).find("2(1 - zeta); e_n = 1e-06"), std::string::npos) << e.what();
+    }
+  }
+  // Head-on and frictionless, from first touch at a step (phase 0): the overlap is back to zero after
+  // the closed form's pi/theta steps, also close to the bound where that is many contact times.
+  s.law.mu = 0.0;
+  for (double n : {1.01 * n_min, 2.0 * n_min, 1e4}) {
+    const auto r = solve_impact(s, verlet(n, 0.0));
+    const auto c = contact::coefficients(s.law, s.contact);
+    const double steps = verlet_normal_steps(c, r.nominal_tc / n);
+    EXPECT_NEAR(r.contact_duration / (r.nominal_tc / n), steps, 1.0) << "N = " << n;
+    EXPECT_TRUE(std::isfinite(r.e_n) && r.e_n >= 0.0 && r.e_n < 1e-3) << "N = " << n << ": " << r.e_n;
+  }
+}
+
 TEST(Extremes, NonFiniteInputIsRefused) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   auto s = base();

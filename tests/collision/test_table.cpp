@@ -186,12 +186,28 @@ TEST(Table, UnstableVerletStepIsRefusedBeforeTheSweep) {
 }
 
 // An exception inside the OpenMP sweep used to abort the program (exit 134); it must reach the caller.
+// (It was verlet at e_n = 1e-9, whose rebound never ended; that is refused before the sweep now, so the
+// failure is the progress callback's, which runs inside the parallel region: Python's Ctrl-C uses it.)
 TEST(Table, FailureInsideTheSweepReachesTheCaller) {
   auto g = small_grid();
-  g.e_n = {1e-9};  // verlet's rebound at e_n = 1e-9 does not end within its step budget
+  g.kappa = {0.3, 0.5, 0.7, 0.9};
   g.angles_deg = {30};
-  g.integrator.integrator = Integrator::verlet;
-  EXPECT_THROW(compute_table(g), std::runtime_error);
+  const auto fail = [](long, long) { throw std::runtime_error("stop"); };
+  EXPECT_THROW(compute_table(g, fail), std::runtime_error);
+}
+
+// A κ of the list beyond the reference solver's sample budget was refused after the first series had run.
+TEST(Table, EveryKappaIsCheckedBeforeTheSweep) {
+  auto g = small_grid();
+  g.kappa = {0.75, 1e12};
+  long calls = 0;
+  try {
+    compute_table(g, [&](long, long) { ++calls; });
+    FAIL() << "kappa = 1e12 accepted";
+  } catch (const contact::ParameterError& e) {
+    EXPECT_EQ(e.name(), "kappa");
+  }
+  EXPECT_EQ(calls, 0);
 }
 
 }  // namespace
