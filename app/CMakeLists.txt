@@ -1,7 +1,8 @@
-# What the command line shares with the Python module (python/): the options of impact and table
-# turned into the solvers' inputs, and the run of a bed into its directory.
-add_library(stickslip_app impact_request.cpp table_request.cpp bed_run.cpp)
-target_link_libraries(stickslip_app PUBLIC stickslip_collision stickslip_bulk nlohmann_json::nlohmann_json)
+# What the command line shares with the Python module (python/): the options of impact, table and
+# calibrate turned into the solvers' inputs (and calibrate's outputs), and the run of a bed into its directory.
+add_library(stickslip_app impact_request.cpp table_request.cpp calibrate_request.cpp bed_run.cpp)
+target_link_libraries(stickslip_app PUBLIC stickslip_collision stickslip_calibration stickslip_bulk
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(stickslip_app PRIVATE STICKSLIP_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 
 # The stickslip executable: main.cpp dispatches; each subcommand registers its options in its own file.

@@ -116,7 +116,8 @@ struct GridPoint {
 };
 
 // The starting points: the grid's discrete local minima (no axis neighbour lower), best first.
-std::vector<std::vector<double>> grid_starts(const LeastSquaresProblem& problem, const CalibrationOptions& o) {
+std::vector<std::vector<double>> grid_starts(const LeastSquaresProblem& problem, const CalibrationOptions& o,
+                                             const CalibrationProgress& progress) {
   const std::size_t m = o.fit.size();
   const int per_axis = std::max(3, static_cast<int>(std::lround(std::pow(o.grid_points, 1.0 / m))));
   std::size_t total = 1;
@@ -130,6 +131,7 @@ std::vector<std::vector<double>> grid_starts(const LeastSquaresProblem& problem,
     }
     grid[g].chi2 = chi_squared(problem, grid[g].x);
     if (!std::isfinite(grid[g].chi2)) grid[g].chi2 = std::numeric_limits<double>::infinity();
+    if (progress) progress("grid", static_cast<long>(g + 1), static_cast<long>(total));
   }
   std::vector<std::size_t> minima;
   for (std::size_t g = 0; g < total; ++g) {
@@ -159,10 +161,12 @@ bool same_minimum(const LeastSquaresFit& a, const LeastSquaresFit& b, const Leas
 }
 
 // Local fits from every start, distinct results best first.
-std::vector<LeastSquaresFit> local_fits(const LeastSquaresProblem& problem, const std::vector<std::vector<double>>& starts) {
+std::vector<LeastSquaresFit> local_fits(const LeastSquaresProblem& problem, const std::vector<std::vector<double>>& starts,
+                                        const CalibrationProgress& progress = {}) {
   std::vector<LeastSquaresFit> found;
   for (const auto& s : starts) {
     auto f = fit_least_squares(problem, s);
+    if (progress) progress("local fits", static_cast<long>(&s - starts.data() + 1), static_cast<long>(starts.size()));
     const auto twin = std::find_if(found.begin(), found.end(), [&](const auto& g) { return same_minimum(f, g, problem); });
     if (twin == found.end()) found.push_back(std::move(f));
     else if (f.chi2 < twin->chi2) *twin = std::move(f);
@@ -330,7 +334,8 @@ ModelPoint walton_model(const WaltonParameters& w, double angle_deg) {
           sliding < w.beta0 ? Regime::gross_sliding : Regime::sticking};
 }
 
-CalibrationResult calibrate(const RestitutionData& data, const CalibrationOptions& options) {
+CalibrationResult calibrate(const RestitutionData& data, const CalibrationOptions& options,
+                            const CalibrationProgress& progress) {
   validate(data, options);
   const auto t0 = std::chrono::steady_clock::now();
   CalibrationResult out;
@@ -352,12 +357,12 @@ CalibrationResult calibrate(const RestitutionData& data, const CalibrationOption
   };
   std::vector<std::vector<double>> starts;
   if (options.global_start) {
-    starts = grid_starts(problem, options);
+    starts = grid_starts(problem, options, progress);
   } else {
     starts.emplace_back();
     for (LsdParameter p : options.fit) starts.back().push_back(options.start[index(p)]);
   }
-  const auto fits = local_fits(problem, starts);
+  const auto fits = local_fits(problem, starts, progress);
   for (const auto& f : fits) {
     LocalMinimum m;
     m.values = all_values(options, f.x);
@@ -377,7 +382,7 @@ CalibrationResult calibrate(const RestitutionData& data, const CalibrationOption
     out.walton = fit_walton(data, sigma, out.errors_from_residuals, out.lsd.model.front().e_n);
     out.comparison = compare_by_regime(data, sigma, out.lsd, out.walton->summary);
   }
-  if (options.time_step) out.time_step = required_steps_per_tc(out.law, options.contact, *options.time_step);
+  if (options.time_step) out.time_step = required_steps_per_tc(out.law, options.contact, *options.time_step, progress);
   out.impacts = impacts;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

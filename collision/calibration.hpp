@@ -120,7 +120,11 @@ struct CalibrationResult {
   double wall_seconds = 0.0;  // of the fits (grid, local fits, Walton), the time step search excluded
 };
 
-CalibrationResult calibrate(const RestitutionData& data, const CalibrationOptions& options);
+// progress(stage, done, total), if set, between two pieces of work ("grid" after each grid point,
+// "local fits" after each fit, "time step" after each rung of the ladder), on the calling thread: an
+// exception it throws stops the calibration (nothing is returned).
+CalibrationResult calibrate(const RestitutionData& data, const CalibrationOptions& options,
+                            const CalibrationProgress& progress = {});
 
 // calibration.json's content (without provenance, which the caller adds).
 nlohmann::json to_json(const CalibrationResult& r);

@@ -72,7 +72,7 @@ DtRung evaluate_rung(const ImpactSetup& base, const std::vector<double>& angles,
 }  // namespace
 
 DtSearchResult required_steps_per_tc(const contact::LsdParameters& law, contact::ContactKind contact,
-                                     const DtSearchOptions& options) {
+                                     const DtSearchOptions& options, const CalibrationProgress& progress) {
   validate(options);
   const auto t0 = std::chrono::steady_clock::now();
   DtSearchResult out;
@@ -92,7 +92,9 @@ DtSearchResult required_steps_per_tc(const contact::LsdParameters& law, contact:
   const double n_min = verlet_min_steps_per_tc(base);
   int passes_in_a_row = 0;
   double first_pass = 0.0;
-  for (double n : steps_ladder(options.max_steps_per_tc)) {
+  const auto ladder = steps_ladder(options.max_steps_per_tc);
+  for (double n : ladder) {
+    if (progress) progress("time step", static_cast<long>(out.ladder.size()), static_cast<long>(ladder.size()));
     if (n <= n_min) {
       DtRung unstable;
       unstable.steps_per_tc = n;

@@ -4,6 +4,8 @@
 // solver in β and e_n at every sampled impact angle and every sampled first-touch phase (a DEM
 // meets all phases). The error of Verlet is not monotone in N near events, so a step counts only
 // when it and the next two finer rungs all pass.
+#include <functional>
+#include <string_view>
 #include <vector>
 
 #include "collision/impact.hpp"
@@ -40,7 +42,11 @@ struct DtSearchResult {
 // The ladder 10, 14, 20, 30, 50, 70, 100, … (1, 1.4, 2, 3, 5, 7 per decade) up to max_steps_per_tc.
 std::vector<double> steps_ladder(double max_steps_per_tc);
 
+// Called between two pieces of a long calibration (calibration.hpp, calibrate): stage, done, total.
+using CalibrationProgress = std::function<void(std::string_view stage, long done, long total)>;
+
+// progress("time step", rung, rungs) after each rung.
 DtSearchResult required_steps_per_tc(const contact::LsdParameters& law, contact::ContactKind contact,
-                                     const DtSearchOptions& options);
+                                     const DtSearchOptions& options, const CalibrationProgress& progress = {});
 
 }  // namespace stickslip::collision
