@@ -40,7 +40,7 @@ target_include_directories(stickslip_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickslip_python PRIVATE stickslip_app)
 # The static libraries the module links go into a shared object: position-independent, and still
 # inlined within each library as the executable's are (no interposition of their own functions).
-foreach(lib stickslip_app stickslip_bulk stickslip_event stickslip_collision stickslip_contact)
+foreach(lib stickslip_app stickslip_bulk stickslip_event stickslip_calibration stickslip_collision stickslip_contact)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
 endforeach()
@@ -71,7 +71,7 @@ if(STICKSLIP_BUILD_TESTS)
     list(JOIN stickslip_preload ":" stickslip_preload)
     list(APPEND stickslip_python_env LD_PRELOAD=${stickslip_preload} ASAN_OPTIONS=detect_leaks=0)
   endif()
-  foreach(part impact table bed docs)
+  foreach(part impact table calibrate bed docs)
     add_test(NAME python_${part}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest_tmp_${part} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${part}.py)

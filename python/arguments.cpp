@@ -108,6 +108,36 @@ bool Arguments::words(const char* name, std::vector<std::string>& field) {
   return true;
 }
 
+bool Arguments::named_numbers(const char* name, std::vector<std::pair<std::string, double>>& field) {
+  const auto v = given(name);
+  if (!v) return false;
+  if (!py::isinstance<py::dict>(*v)) refuse(name, *v, "a dict of parameter names to real numbers");
+  field.clear();
+  for (auto item : py::reinterpret_borrow<py::dict>(*v)) {
+    if (!py::isinstance<py::str>(item.first) || !is_number(item.second))
+      refuse(name, *v, "a dict of parameter names to real numbers");
+    field.emplace_back(item.first.cast<std::string>(), item.second.cast<double>());
+  }
+  return true;
+}
+
+bool Arguments::named_ranges(const char* name, std::vector<std::pair<std::string, std::pair<double, double>>>& field) {
+  const auto v = given(name);
+  if (!v) return false;
+  const char* requirement = "a dict of parameter names to (lower, upper) pairs of real numbers";
+  if (!py::isinstance<py::dict>(*v)) refuse(name, *v, requirement);
+  field.clear();
+  for (auto item : py::reinterpret_borrow<py::dict>(*v)) {
+    if (!py::isinstance<py::str>(item.first) || py::isinstance<py::str>(item.second) ||
+        !py::hasattr(item.second, "__len__") || py::len(item.second) != 2)
+      refuse(name, *v, requirement);
+    const auto pair = py::reinterpret_borrow<py::sequence>(item.second);
+    if (!is_number(pair[0]) || !is_number(pair[1])) refuse(name, *v, requirement);
+    field.emplace_back(item.first.cast<std::string>(), std::pair{pair[0].cast<double>(), pair[1].cast<double>()});
+  }
+  return true;
+}
+
 void Arguments::require_all_used() const {
   for (auto item : args_) {
     const std::string key = py::str(item.first);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace stickslip::python {
@@ -26,6 +27,9 @@ class Arguments {
   // A list (or any iterable, numpy arrays included) or a single value, taken as a list of one.
   bool numbers(const char* name, std::vector<double>& field);
   bool words(const char* name, std::vector<std::string>& field);
+  // A dict of names to numbers ({"e_n": 0.98}), or to (lower, upper) pairs ({"kappa": (0.5, 1)}).
+  bool named_numbers(const char* name, std::vector<std::pair<std::string, double>>& field);
+  bool named_ranges(const char* name, std::vector<std::pair<std::string, std::pair<double, double>>>& field);
 
   // Throws TypeError naming the first argument no field read.
   void require_all_used() const;

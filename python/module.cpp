@@ -8,9 +8,12 @@
 #include <pybind11/stl.h>
 
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "app/bed_run.hpp"
+#include "app/calibrate_request.hpp"
 #include "app/impact_request.hpp"
 #include "app/table_request.hpp"
 #include "arguments.hpp"
@@ -159,6 +162,107 @@ py::dict table(const py::dict& args, const std::string& command, const py::objec
   return out;
 }
 
+// The measurements given as arrays: angle with one or more of beta, e_t, e_n (each with its *_err
+// or none); nothing given: the data come from a file (`data`).
+std::optional<collision::RestitutionData> measurements(Arguments& a) {
+  using collision::Observable;
+  collision::RestitutionData d;
+  const bool angles = a.numbers("angle", d.angle_deg);
+  for (auto [name, error, what] : {std::tuple{"beta", "beta_err", Observable::beta},
+                                   std::tuple{"e_t", "e_t_err", Observable::e_t},
+                                   std::tuple{"e_n", "e_n_err", Observable::e_n}}) {
+    collision::MeasuredColumn c;
+    c.what = what;
+    const bool given = a.numbers(name, c.value);
+    if (a.numbers(error, c.error) && !given)
+      throw ParameterError(error, "given", std::string("its column ") + name + " too");
+    if (given) d.columns.push_back(std::move(c));
+  }
+  if (!angles && d.columns.empty()) return std::nullopt;
+  if (!angles) throw ParameterError("angle", "not given", "the impact angles of the measurements (degrees)");
+  return d;
+}
+
+app::CalibrateRequest calibrate_request(Arguments& a) {
+  app::CalibrateRequest r;
+  r.data = measurements(a);
+  if (a.word("data", r.data_file) && r.data_file.empty()) throw ParameterError("data", "\"\"", "a path to a CSV file");
+  a.word("contact", r.contact);
+  a.word("end_rule", r.end);
+  a.words("fit", r.fit);
+  a.named_numbers("fix", r.fix);
+  std::vector<std::pair<std::string, std::pair<double, double>>> bounds;
+  if (a.named_ranges("bounds", bounds))
+    for (const auto& [name, b] : bounds) r.bounds.emplace_back(name, collision::Bounds{b.first, b.second});
+  a.number("dt_tolerance", r.dt_tolerance);
+  a.number("max_steps_per_tc", r.max_steps_per_tc);
+  a.number("k_n", r.k_n);
+  a.number("mass", r.mass);
+  a.number("diameter", r.diameter);
+  a.integer("grid", r.grid);
+  a.integer("starts", r.starts);
+  return r;
+}
+
+// The CLI's option names of a calibration as the keyword arguments': --end -> end_rule, --kn -> k_n,
+// --fix e_n -> fix['e_n'], --bounds kappa lower -> bounds['kappa'] lower (the rest: with_keyword_name).
+ParameterError calibrate_keyword_name(const ParameterError& e) {
+  const std::string& n = e.name();
+  if (n == "--end") return e.renamed("end_rule");
+  if (n == "--kn") return e.renamed("k_n");
+  for (const std::string option : {"--fix ", "--bounds "}) {
+    if (n.rfind(option, 0) != 0) continue;
+    const std::string rest = n.substr(option.size());
+    const auto blank = rest.find(' ');
+    const std::string key = rest.substr(0, blank), tail = blank == std::string::npos ? "" : rest.substr(blank);
+    return e.renamed(option.substr(2, option.size() - 3) + "['" + key + "']" + tail);
+  }
+  return with_keyword_name(e);
+}
+
+// The fitted curve (fit.csv's columns) at full precision.
+py::dict fit_columns(const app::FitCurve& c) {
+  using P = collision::ModelPoint;
+  py::dict out;
+  out["angle_deg"] = number_column(c.lsd, [](const P& p) { return p.angle_deg; });
+  out["e_n"] = number_column(c.lsd, [](const P& p) { return p.e_n; });
+  out["beta"] = number_column(c.lsd, [](const P& p) { return p.beta; });
+  out["e_t"] = number_column(c.lsd, [](const P& p) { return p.e_t; });
+  out["regime"] = word_column(c.lsd, [](const P& p) { return collision::to_string(p.regime); });
+  const double nan = std::numeric_limits<double>::quiet_NaN();  // no Walton fit: empty cells in fit.csv
+  const std::vector<P> walton = c.walton.empty() ? std::vector<P>(c.lsd.size(), P{nan, nan, nan, nan}) : c.walton;
+  out["walton_e_n"] = number_column(walton, [](const P& p) { return p.e_n; });
+  out["walton_beta"] = number_column(walton, [](const P& p) { return p.beta; });
+  out["walton_e_t"] = number_column(walton, [](const P& p) { return p.e_t; });
+  return out;
+}
+
+// calibrate(args, command, progress) -> calibration.json's text, law.json's, fit.csv's and lammps.in's, the fit's columns.
+py::dict calibrate(const py::dict& args, const std::string& command, const py::object& progress) {
+  Arguments a(args);
+  const app::CalibrateRequest r = calibrate_request(a);
+  a.require_all_used();
+  const Provenance inv{command};
+  const app::CalibrationOutput out = without_gil([&] {
+    try {
+      const app::CalibrationPlan plan = app::plan_of(r);
+      auto report = [&](std::string_view stage, long done, long total) {
+        check_interrupt(progress, [&] { return py::make_tuple(std::string(stage), done, total); });
+      };
+      return app::run_calibration(r, plan, inv, report);
+    } catch (const ParameterError& e) {
+      throw calibrate_keyword_name(e);
+    }
+  });
+  py::dict d;
+  d["calibration"] = out.calibration.dump();
+  d["law"] = out.law.dump();
+  d["fit"] = fit_columns(out.curve);
+  d["fit_csv"] = out.fit_csv;
+  d["lammps"] = out.lammps;
+  return d;
+}
+
 // Scenes travel as their JSON text (bulk/scene.hpp's mapping); the Python Scene holds it.
 std::string scene_json(const std::optional<std::string>& path) {
   const std::vector<std::string> none;
@@ -224,6 +328,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<stickslip::ParameterError>(m, "ParameterError", PyExc_ValueError);
   m.def("impact", &impact, py::arg("args"), py::arg("command"));
   m.def("table", &table, py::arg("args"), py::arg("command"), py::arg("progress"));
+  m.def("calibrate", &calibrate, py::arg("args"), py::arg("command"), py::arg("progress"));
   m.def("scene_json", &scene_json, py::arg("path"));
   m.def("apply_setting", &apply_setting, py::arg("scene"), py::arg("assignment"));
   m.def("scene_from_json", &scene_from_json, py::arg("scene"));

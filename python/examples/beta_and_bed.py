@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""docs/python.md's worked example: β(γ) of the paper's κ = 2/7 and 3/4, and a small bed run's profiles.
+"""docs/python.md's worked example: β(γ) of the paper's κ = 2/7 and 3/4, a small bed run's profiles, and
+κ, μ calibrated to measured restitution (Kharaz et al. 2001, as digitised in data/restitution/).
 
     PYTHONPATH=build/release/python /usr/bin/python3 python/examples/beta_and_bed.py OUT_DIR
 
-Writes OUT_DIR/beta_gamma.png, OUT_DIR/bed_profiles.png and the bed run OUT_DIR/bed (replaced if present).
+Writes OUT_DIR/beta_gamma.png, OUT_DIR/bed_profiles.png, OUT_DIR/calibration.png and the bed run OUT_DIR/bed
+(replaced if present).
 """
 import os
 import sys
@@ -57,4 +59,22 @@ right.set(xlabel="volume fraction φ")
 fig.suptitle("event engine, N = %d, μ = %g, e_n = %g" % (run.summary["N"], scene["law.mu"], scene["law.e_n"]))
 fig.tight_layout()
 fig.savefig(os.path.join(out, "bed_profiles.png"), dpi=120)
-print("wrote %s/beta_gamma.png, %s/bed_profiles.png" % (out, out))
+
+# 3. Calibration: κ and μ of alumina on glass from e_t against γ (e_n = 1 fixed), as
+#    `stickslip calibrate --data data/restitution/kharaz2001_alumina_on_glass.csv --fit kappa,mu --fix e_n=1`.
+data = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "restitution",
+                    "kharaz2001_alumina_on_glass.csv")
+cal = stickslip.calibrate(data=data, fit=["kappa", "mu"], fix={"e_n": 1})
+best, fit = cal["calibration"]["best"], cal["fit"]
+print("calibration: kappa = %.3f +- %.3f, mu = %.4f +- %.4f, N >= %g steps per t_c"
+      % (best["kappa"]["value"], best["kappa"]["stderr"], best["mu"]["value"], best["mu"]["stderr"],
+         cal["calibration"]["time_step"]["steps_per_tc"]))
+measured = [(row["angle"], row["e_t"]) for row in cal["calibration"]["data"]]
+fig, ax = plt.subplots(figsize=(6, 4))
+ax.plot(*zip(*measured), "ko", label="Kharaz et al. 2001 (digitised)")
+ax.plot(fit["angle_deg"], fit["e_t"], label="LSD fit")
+ax.plot(fit["angle_deg"], fit["walton_e_t"], ":", label="Walton fit")
+ax.set(xlabel="impact angle γ [deg]", ylabel="e_t", xlim=(0, 65))
+ax.legend()
+fig.savefig(os.path.join(out, "calibration.png"), dpi=120)
+print("wrote %s/beta_gamma.png, %s/bed_profiles.png, %s/calibration.png" % (out, out, out))

@@ -2,6 +2,7 @@
 
     impact(kappa=..., mu=..., e_n=..., angle=...)  -> dict, the fields `stickslip impact` prints
     table(kappa=[...], mu=[...], e_n=[...], angles=array) -> dict of numpy columns and metadata
+    calibrate(angle, beta=..., fit=[...], fix={...})  -> dict: calibration.json's content, the fit curve
     Scene(path=None).set("law.mu", 10)             -> a bed scene (`stickslip bed --scene/--set`)
     run_bed(scene, out=None, engine=None)          -> Run: summary, profiles, contacts
     read_run(directory)                            -> Run of a finished `stickslip bed` or `analyze` directory
@@ -17,7 +18,7 @@ import os
 from . import _core
 from .run import Run, read_run
 
-__all__ = ["impact", "table", "Scene", "run_bed", "read_run", "Run", "ParameterError", "__version__"]
+__all__ = ["impact", "table", "calibrate", "Scene", "run_bed", "read_run", "Run", "ParameterError", "__version__"]
 
 __version__ = _core.version
 ParameterError = _core.ParameterError
@@ -97,6 +98,37 @@ def table(*, kappa=None, mu=None, e_n=None, angles=None, angle_range=None, paper
         "wall_seconds": result.pop("wall_seconds"),
         "header": header,
     }
+    return result
+
+
+def calibrate(angle=None, beta=None, e_t=None, e_n=None, *, beta_err=None, e_t_err=None, e_n_err=None, data=None,
+              fit=None, fix=None, bounds=None, contact=None, end_rule=None, dt_tolerance=None, max_steps_per_tc=None,
+              k_n=None, mass=None, diameter=None, grid=None, starts=None, progress=None):
+    """LSD parameters fitted to measured restitution, as `stickslip calibrate` fits them (docs/calibration.md).
+
+    The measurements: angle (degrees) with one or more of beta, e_t, e_n (arrays of one length), each
+    with its *_err (one standard deviation) or, on every column, none; or data, a CSV file as `--data`
+    reads it. fit: a list of kappa, mu, gamma_t_ratio, e_n (`--fit`); fix: {"e_n": 0.98} (`--fix`);
+    bounds: {"kappa": (0.5, 1)} (`--bounds`); contact ("wall" | "pair"), end_rule ("overlap" | "force" |
+    "both", `--end`), dt_tolerance, max_steps_per_tc, k_n (`--kn`), mass, diameter, grid, starts as the
+    CLI's options. progress(stage, done, total) is called after each grid point, local fit and time step
+    rung (stage "grid", "local fits", "time step").
+
+    Returns a dict: "calibration" (calibration.json's content), "fit" (fit.csv's columns: numpy float64
+    arrays, regime a str array), "law" (law.json's content), "fit_csv" and "lammps" (the text of fit.csv
+    and lammps.in).
+    """
+    import numpy as np
+    if data is not None and hasattr(data, "__fspath__"):
+        data = os.fsdecode(data)
+    args = _given(dict(angle=angle, beta=beta, e_t=e_t, e_n=e_n, beta_err=beta_err, e_t_err=e_t_err, e_n_err=e_n_err,
+                       data=data, fit=fit, fix=fix, bounds=bounds, contact=contact, end_rule=end_rule,
+                       dt_tolerance=dt_tolerance, max_steps_per_tc=max_steps_per_tc, k_n=k_n, mass=mass,
+                       diameter=diameter, grid=grid, starts=starts))
+    result = _core.calibrate(args, _command("calibrate", args), progress)
+    for part in ("calibration", "law"):
+        result[part] = _json.loads(result[part])
+    result["fit"]["regime"] = np.array(result["fit"]["regime"], dtype=str)
     return result
 
 
