@@ -20,8 +20,11 @@ std::vector<contact::EndRule> end_rules(const std::string& end) {
   }
 }
 
+// The time step search integrates the fitted contact in the units of k_n, m and d: beyond 1e±100 the
+// products it forms (the moment of inertia 0.4 m (d/2)², ω_0² = k_n/m) leave the doubles (--mass 1e-300
+// ran for minutes, --diameter 1e-300 ended in a non-finite β).
 void require_scale(const char* option, double v) {
-  if (!(std::isfinite(v) && v > 0)) throw ParameterError(option, v, "finite, > 0");
+  if (!(std::isfinite(v) && v >= 1e-100 && v <= 1e100)) throw ParameterError(option, v, "[1e-100, 1e100]");
 }
 
 RestitutionData data_of(const CalibrateRequest& r) {

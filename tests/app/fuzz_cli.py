@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The CLI at extreme values: every scene key of `stickslip bed` (both engines) and the numeric
-options of bed, impact and table are set, one at a time, to 0, -1, +-1e+-300, NaN, inf, huge
+options of bed, impact, table and calibrate are set, one at a time, to 0, -1, +-1e+-300, 1e+-400, NaN, inf, huge
 integers and the empty string. Each run must be refused by name (exit 2, a "parameter" message,
 nothing left in its directory) or finish (exit 0) with finite outputs, within a time bound.
 
@@ -15,12 +15,18 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-VALUES = ["0", "-1", "1e300", "-1e300", "1e-300", "-1e-300", "NaN", "inf", "-inf",
+VALUES = ["0", "-1", "1e300", "-1e300", "1e-300", "-1e-300", "1e400", "1e-400", "NaN", "inf", "-inf",
           "9223372036854775807", "18446744073709551616", '""']
 TIME_BOUND = 60.0  # seconds per run (the small scene runs in well under 1 s)
 # Legitimately long: the soft engine's work grows as sqrt(k_n) (dt = t_c/N); k_n ~ 1e19 asks for ~1e9
 # steps, which runs (it is below the 1e15 steps a stage may take), so only a refusal is checked quickly.
 LONG_BY_DESIGN = {("soft", "law.k_n", "9223372036854775807"), ("soft", "law.k_n", "18446744073709551616")}
+
+
+# `stickslip calibrate` on the repository's digitised data (8 points, 0.3 s), kappa and mu fitted, e_n fixed.
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "restitution",
+                    "kharaz2001_alumina_on_glass.csv")
+CALIBRATE = ["calibrate", "--data", os.path.abspath(DATA), "--fit", "kappa,mu", "--fix", "e_n=1"]
 
 
 def scene_keys(stickslip, scene, work):
@@ -125,6 +131,14 @@ def cases(stickslip, scene, work, quick):
     for opt in ("--kappa", "--mu", "--en", "--angles", "--steps-per-tc", "--gamma-t-ratio", "--refine-step"):
         for v in values:
             out.append((f"table{opt}-{v}", ["table", "--angles", "10", "40", opt, v.strip('"'), "--out", "t.csv"]))
+    for opt in ("--dt-tolerance", "--max-steps-per-tc", "--kn", "--mass", "--diameter", "--grid", "--starts"):
+        for v in values:
+            out.append((f"calibrate{opt}-{v}", CALIBRATE + [opt, v.strip('"'), "--out", "cal", "--no-plots"]))
+    for v in values:
+        x = v.strip('"')
+        out.append((f"calibrate--fix-e_n-{v}", CALIBRATE[:-1] + ["e_n=" + x, "--out", "cal", "--no-plots"]))
+        for bounds in ("kappa=%s:1" % x, "mu=0:%s" % x):
+            out.append((f"calibrate--bounds-{bounds}", CALIBRATE + ["--bounds", bounds, "--out", "cal", "--no-plots"]))
     return out
 
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -122,6 +123,40 @@ TEST(CalibrateCli, RefusesEveryBadInputByNameAndWritesNothing) {
     EXPECT_NE(r.err.find("parameter " + c.name), std::string::npos) << c.name << ": " << r.err;
     EXPECT_EQ(listing(w), before) << c.name;
   }
+}
+
+// The time step search integrates the law in the units of --kn, --mass and --diameter: --mass 1e-300 ran
+// for minutes and --diameter 1e-300 ended in "non-finite e_n or beta" (exit 1), both found by the CLI
+// fuzz test. Refused beyond [1e-100, 1e100]; at the corners of that box the ladder is the default
+// units' (Verlet at dt = t_c/N is scale-free), so the time step is the same.
+TEST(CalibrateCli, UnitsBeyondTheRangeTheContactCanBeIntegratedInAreRefused) {
+  const fs::path w = fresh_test_dir();
+  write(w / "data.csv", good_data());
+  const auto with_units = [](const std::vector<std::string>& units, const std::string& out) {
+    std::vector<std::string> args{"calibrate", "--data", "data.csv", "--fit", "kappa,mu", "--fix", "e_n=0.9",
+                                  "--out", out, "--no-plots"};
+    args.insert(args.end(), units.begin(), units.end());
+    return args;
+  };
+  for (const auto& [option, value, shown] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"--mass", "1e-300", "1e-300"}, {"--diameter", "1e-300", "1e-300"}, {"--kn", "1e101", "1e+101"},
+           {"--mass", "1e300", "1e+300"}}) {
+    const auto r = run_stickslip(with_units({option, value}, "cal"), w);
+    EXPECT_EQ(r.exit_code, 2) << option << " " << value << ": " << r.err;
+    EXPECT_NE(r.err.find("parameter " + option + " = " + shown + " is out of range; allowed: [1e-100, 1e100]"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(w / "cal"));
+  }
+  const auto steps = [&](const std::vector<std::string>& units, const std::string& out) {
+    const auto args = with_units(units, out);
+    const auto r = run_stickslip(args, w);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(slurp(w / out / "calibration.json")).at("time_step").at("steps_per_tc").get<double>();
+  };
+  const double n = steps({}, "default");
+  EXPECT_EQ(steps({"--kn", "1e100", "--mass", "1e-100", "--diameter", "1e-100"}, "small"), n);
+  EXPECT_EQ(steps({"--kn", "1e-100", "--mass", "1e100", "--diameter", "1e100"}, "large"), n);
 }
 
 TEST(CalibrateCli, RefusesAnOutputDirectoryOfSomethingElse) {
