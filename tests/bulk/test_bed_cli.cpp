@@ -382,6 +382,53 @@ TEST(LammpsLoop, ATinySceneRunByLammpsIsAnalysedLikeTheBed) {
   EXPECT_EQ(run_stickslip({"analyze", "--lammps", ".", "--out", "lammps", "--no-plots"}, w).exit_code, 2);
 }
 
+// A failed analysis leaves neither --out nor --out.lock: a deck whose dumps LAMMPS never wrote, and
+// (with lmp) a run whose states dump has an atom id twice or a line cut short. The same directory with
+// the dump as LAMMPS wrote it is then analysed: the corruption was the cause.
+TEST(LammpsLoop, AFailedAnalysisLeavesNoDirectoryAndNoLock) {
+  const fs::path w = fresh_test_dir();
+  const auto exported = run_stickslip(
+      {"bed", "--scene", kScene, "--set",
+       R"(stages=[{"name":"equilibrate","duration":0.5,"steps_per_tc":10,"sample":false},{"name":"sample","duration":0.5,"steps_per_tc":20,"sample":true}])",
+       "--export-lammps", "in.bed", "--lammps-contact-window", "0.5"},
+      w);
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  const std::vector<std::string> analyze{"analyze", "--lammps", ".", "--out", "out", "--no-plots"};
+  auto expect_failed = [&](const std::string& what, const std::string& message) {
+    const auto before = listing(w);
+    const auto r = run_stickslip(analyze, w);
+    EXPECT_NE(r.exit_code, 0) << what;
+    EXPECT_TRUE(contains(r.err, message)) << what << ": " << r.err;
+    EXPECT_FALSE(fs::exists(w / "out")) << what;
+    EXPECT_FALSE(fs::exists(w / "out.lock")) << what;
+    EXPECT_EQ(listing(w), before) << what;
+  };
+  expect_failed("no dumps", "in.bed.states.dump");
+  const std::string lmp = find_lmp();
+  if (lmp.empty()) GTEST_SKIP() << "lmp (LAMMPS) is not on PATH: the corrupted-dump cases need a LAMMPS run";
+  ASSERT_EQ(Process::run_program({lmp, "-in", "in.bed", "-log", "lammps.log", "-screen", "none"}, w).exit_code, 0)
+      << stickslip::testing::slurp(w / "lammps.log");
+  const std::string good = stickslip::testing::slurp(w / "in.bed.states.dump");
+  // The first snapshot's second atom line takes the first one's id; then the 50th atom line is cut short.
+  const auto first_atom = good.find('\n', good.find("ITEM: ATOMS")) + 1, second_atom = good.find('\n', first_atom) + 1;
+  const std::string first_id = good.substr(first_atom, good.find(' ', first_atom) - first_atom);
+  std::string twice = good;
+  twice.replace(second_atom, good.find(' ', second_atom) - second_atom, first_id);
+  std::ofstream(w / "in.bed.states.dump", std::ios::binary) << twice;
+  expect_failed("an atom id twice", "atom id " + first_id + " twice in one snapshot");
+  std::string cut = good;
+  std::size_t line = second_atom;
+  for (int i = 0; i < 48; ++i) line = cut.find('\n', line) + 1;
+  const std::size_t end = cut.find('\n', line), last_value = cut.find_last_of(' ', end);
+  cut.erase(last_value, end - last_value);  // its last value dropped
+  std::ofstream(w / "in.bed.states.dump", std::ios::binary) << cut;
+  expect_failed("a line cut short", "atom line with 9 values");
+  std::ofstream(w / "in.bed.states.dump", std::ios::binary) << good;
+  const auto r = run_stickslip(analyze, w);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(w / "out" / "summary.json"));
+}
+
 // A deck whose dumps would pass the limit is refused by name before anything is written.
 TEST(LammpsLoop, AContactWindowOverTheDumpLimitIsRefusedByName) {
   const fs::path w = fresh_test_dir();
