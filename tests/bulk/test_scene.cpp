@@ -44,13 +44,18 @@ TEST(SceneTypes, NumbersMustHaveTheKeysType) {
   EXPECT_DOUBLE_EQ(scene_from_json(scene_with("amplitude", 1)).amplitude, 1.0);  // an integer is a number
 }
 
-// A number beyond a double gave a raw "[json.exception.out_of_range.406]"; a directory gave
-// "basic_filebuf::underflow error".
+// A number beyond a double gave a raw "[json.exception.out_of_range.406]", then a refusal of the whole
+// file ("scene"); it names its key now, and so does one that underflows (1e-400 was read as 0). A
+// directory gave "basic_filebuf::underflow error".
 TEST(SceneFiles, OverflowingNumberAndDirectoryAreRefusedAsTheScene) {
   const auto dir = std::filesystem::temp_directory_path() / "stickslip_test_scene_files";
   std::filesystem::create_directories(dir);
   const auto file = dir / "huge.json";
   std::ofstream(file) << R"({"amplitude": 1e400})";
+  EXPECT_EQ(refused_name([&] { load_scene(file.string()); }), "amplitude");
+  std::ofstream(file) << R"({"stages": [{"duration": 1}, {"duration": 1e-400}]})";
+  EXPECT_EQ(refused_name([&] { load_scene(file.string()); }), "stages.1.duration");
+  std::ofstream(file) << R"({"law": {"mu": 0e-400}, "amplitude": [1, 2})";  // a zero as written; malformed
   EXPECT_EQ(refused_name([&] { load_scene(file.string()); }), "scene");
   EXPECT_EQ(refused_name([&] { load_scene(dir.string()); }), "scene");
   json j = to_json(default_scene());
