@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "app/commands.hpp"
 #include "collision/calibration.hpp"
 #include "common/atomic_file.hpp"
+#include "common/number_text.hpp"
 #include "common/plot.hpp"
 
 namespace stickslip::app {
@@ -34,15 +36,12 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
+// A number as written: 1e-400 and 1e400 are refused as underflowing or overflowing (common/number_text.hpp).
 double parse_number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size()) throw ParameterError(option, text.empty() ? "\"\"" : text, "a number");
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) throw ParameterError(option, text.empty() ? "\"\"" : text, "a number");
+  require_representable(option, text, v);
   return v;
 }
 

@@ -109,6 +109,11 @@ TEST(CalibrateCli, RefusesEveryBadInputByNameAndWritesNothing) {
       {h + "10,0.8\n20,0.7\n", {"--fit", "kappa,mu"}, "e_n"},
       {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--dt-tolerance", "0"}, "--dt-tolerance"},
       {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--end", "sometimes"}, "--end"},
+      // 1e-400 was "not a number"; it is one, which a double cannot hold.
+      {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa", "--fix", "e_n=0.9,mu=1e-400"},
+       "--fix mu = 1e-400 is not accepted; required: 0 or a number of magnitude >= 2.2250738585072014e-308"},
+      {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--bounds", "mu=0:1e400"},
+       "--bounds mu upper = 1e400 is not accepted; required: a number of magnitude <= 1.7976931348623157e+308"},
   };
   for (const auto& c : cases) {
     const fs::path w = fresh_test_dir();
