@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -108,6 +109,11 @@ TEST(CalibrateCli, RefusesEveryBadInputByNameAndWritesNothing) {
       {h + "10,0.8\n20,0.7\n", {"--fit", "kappa,mu"}, "e_n"},
       {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--dt-tolerance", "0"}, "--dt-tolerance"},
       {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--end", "sometimes"}, "--end"},
+      // 1e-400 was "not a number"; it is one, which a double cannot hold.
+      {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa", "--fix", "e_n=0.9,mu=1e-400"},
+       "--fix mu = 1e-400 is not accepted; required: 0 or a number of magnitude >= 2.2250738585072014e-308"},
+      {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--bounds", "mu=0:1e400"},
+       "--bounds mu upper = 1e400 is not accepted; required: a number of magnitude <= 1.7976931348623157e+308"},
   };
   for (const auto& c : cases) {
     const fs::path w = fresh_test_dir();
@@ -122,6 +128,40 @@ TEST(CalibrateCli, RefusesEveryBadInputByNameAndWritesNothing) {
     EXPECT_NE(r.err.find("parameter " + c.name), std::string::npos) << c.name << ": " << r.err;
     EXPECT_EQ(listing(w), before) << c.name;
   }
+}
+
+// The time step search integrates the law in the units of --kn, --mass and --diameter: --mass 1e-300 ran
+// for minutes and --diameter 1e-300 ended in "non-finite e_n or beta" (exit 1), both found by the CLI
+// fuzz test. Refused beyond [1e-100, 1e100]; at the corners of that box the ladder is the default
+// units' (Verlet at dt = t_c/N is scale-free), so the time step is the same.
+TEST(CalibrateCli, UnitsBeyondTheRangeTheContactCanBeIntegratedInAreRefused) {
+  const fs::path w = fresh_test_dir();
+  write(w / "data.csv", good_data());
+  const auto with_units = [](const std::vector<std::string>& units, const std::string& out) {
+    std::vector<std::string> args{"calibrate", "--data", "data.csv", "--fit", "kappa,mu", "--fix", "e_n=0.9",
+                                  "--out", out, "--no-plots"};
+    args.insert(args.end(), units.begin(), units.end());
+    return args;
+  };
+  for (const auto& [option, value, shown] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"--mass", "1e-300", "1e-300"}, {"--diameter", "1e-300", "1e-300"}, {"--kn", "1e101", "1e+101"},
+           {"--mass", "1e300", "1e+300"}}) {
+    const auto r = run_stickslip(with_units({option, value}, "cal"), w);
+    EXPECT_EQ(r.exit_code, 2) << option << " " << value << ": " << r.err;
+    EXPECT_NE(r.err.find("parameter " + option + " = " + shown + " is out of range; allowed: [1e-100, 1e100]"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(w / "cal"));
+  }
+  const auto steps = [&](const std::vector<std::string>& units, const std::string& out) {
+    const auto args = with_units(units, out);
+    const auto r = run_stickslip(args, w);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(slurp(w / out / "calibration.json")).at("time_step").at("steps_per_tc").get<double>();
+  };
+  const double n = steps({}, "default");
+  EXPECT_EQ(steps({"--kn", "1e100", "--mass", "1e-100", "--diameter", "1e-100"}, "small"), n);
+  EXPECT_EQ(steps({"--kn", "1e-100", "--mass", "1e100", "--diameter", "1e100"}, "large"), n);
 }
 
 TEST(CalibrateCli, RefusesAnOutputDirectoryOfSomethingElse) {
