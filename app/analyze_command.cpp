@@ -1,4 +1,5 @@
 // `stickslip analyze --lammps`: a LAMMPS run of an exported deck into the outputs of `stickslip bed`.
+#include <fmt/format.h>
 #include <chrono>
 #include <cstdio>
 
@@ -25,11 +26,11 @@ int run_analyze(const Provenance& inv, const AnalyzeOptions& o) {
   RunInfo info{{relative_to_repository(inv.command_line), inv.version}, 0.0, false};
   info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run_dir.finish(run.record(), info, !o.no_plots, nullptr);
-  std::fprintf(stderr,
-               "stickslip analyze: wrote %s/summary.json, profiles.csv, contacts.csv (%ld snapshots, %ld contact "
-               "frames, %ld contacts ended, %ld without states in the dump; %.3g s)\n",
-               o.out_dir.c_str(), run.snapshots, run.contact_frames, run.log.ended, run.contacts_without_states,
-               info.wall_seconds);
+  fmt::print(stderr,
+             "stickslip analyze: wrote {}/summary.json, profiles.csv, contacts.csv ({} snapshots, {} contact "
+             "frames, {} contacts ended, {} without states in the dump; {:.3g} s)\n",
+             o.out_dir, run.snapshots, run.contact_frames, run.log.ended, run.contacts_without_states,
+             info.wall_seconds);
   return 0;
 }
 

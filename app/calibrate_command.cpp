@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -109,19 +110,19 @@ fs::path output_directory(const std::string& out) {
 }
 
 void print_summary(const CalibrationResult& r, const fs::path& dir) {
-  std::printf("stickslip calibrate: %s, %s end rule, chi2/dof = %.4g (%d dof)%s\n", contact::to_string(r.options.contact).data(),
-              contact::to_string(r.law.end_rule).data(), r.lsd.chi2_per_dof, r.lsd.dof,
-              r.errors_from_residuals ? ", errors estimated from the residuals" : "");
+  fmt::print("stickslip calibrate: {}, {} end rule, chi2/dof = {:.4g} ({} dof){}\n", contact::to_string(r.options.contact),
+             contact::to_string(r.law.end_rule), r.lsd.chi2_per_dof, r.lsd.dof,
+             r.errors_from_residuals ? ", errors estimated from the residuals" : "");
   for (const auto& p : r.lsd.parameters)
-    std::printf("  %-14s %.6g +- %.2g%s\n", p.name.c_str(), p.value, p.stderr_, p.at_bound ? "  (at a bound)" : "");
-  std::printf("  local minima: %zu\n", r.minima.size());
-  if (r.walton) std::printf("  walton: chi2/dof = %.4g\n", r.walton->summary.chi2_per_dof);
+    fmt::print("  {:<14} {:.6g} +- {:.2g}{}\n", p.name, p.value, p.stderr_, p.at_bound ? "  (at a bound)" : "");
+  fmt::print("  local minima: {}\n", r.minima.size());
+  if (r.walton) fmt::print("  walton: chi2/dof = {:.4g}\n", r.walton->summary.chi2_per_dof);
   if (r.time_step)
-    std::printf("  time step: %s\n", r.time_step->reached
-                                         ? ("N >= " + ParameterError::format(r.time_step->steps_per_tc) + " steps per t_c").c_str()
-                                         : "tolerance not met on the ladder");
-  std::printf("  fit: %zu impacts in %.2f s; time step: %.2f s -> %s\n", static_cast<std::size_t>(r.impacts), r.wall_seconds,
-              r.time_step ? r.time_step->wall_seconds : 0.0, dir.c_str());
+    fmt::print("  time step: {}\n", r.time_step->reached
+                                        ? "N >= " + ParameterError::format(r.time_step->steps_per_tc) + " steps per t_c"
+                                        : std::string("tolerance not met on the ladder"));
+  fmt::print("  fit: {} impacts in {:.2f} s; time step: {:.2f} s -> {}\n", static_cast<std::size_t>(r.impacts),
+             r.wall_seconds, r.time_step ? r.time_step->wall_seconds : 0.0, dir.string());
 }
 
 }  // namespace

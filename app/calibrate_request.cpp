@@ -1,9 +1,13 @@
 // `stickslip calibrate`'s options into the fit and its outputs (calibrate_request.hpp).
 #include "app/calibrate_request.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <iterator>
+
+#include "common/csv.hpp"
 
 namespace stickslip::app {
 
@@ -67,41 +71,52 @@ nlohmann::json provenance_json(const Provenance& inv, const CalibrateRequest& r)
 }
 
 std::string fit_csv_text(const CalibrationResult& r, const FitCurve& curve, const Provenance& inv) {
-  std::ostringstream o;
-  o.precision(10);
-  o << "# stickslip calibration: the fitted LSD law and Walton's model against impact angle\n"
-    << "# code_version: " << inv.version << "\n# command: " << inv.command_line << "\n"
-    << "# integrator: reference (event-located closed-form pieces; error ~1e-12 in beta)\n"
-    << "# law: kappa = " << r.law.kappa << ", mu = " << r.law.mu << ", gamma_t_ratio = " << r.law.gamma_t_ratio
-    << ", e_n = " << r.law.e_n << ", end_rule = " << contact::to_string(r.law.end_rule)
-    << ", contact = " << contact::to_string(r.options.contact) << "\n";
+  // fit.csv's columns: the fitted law at each angle, then Walton's model there (empty cells without it).
+  struct Row {
+    const collision::ModelPoint& lsd;
+    const collision::ModelPoint* walton;
+  };
+  using csv::general;
+  const csv::Columns<Row> columns{
+      {"angle_deg", [](csv::Buffer& b, const Row& w) { general(b, w.lsd.angle_deg, 10); }},
+      {"e_n", [](csv::Buffer& b, const Row& w) { general(b, w.lsd.e_n, 10); }},
+      {"beta", [](csv::Buffer& b, const Row& w) { general(b, w.lsd.beta, 10); }},
+      {"e_t", [](csv::Buffer& b, const Row& w) { general(b, w.lsd.e_t, 10); }},
+      {"regime", [](csv::Buffer& b, const Row& w) { csv::text(b, to_string(w.lsd.regime)); }},
+      {"walton_e_n", [](csv::Buffer& b, const Row& w) { if (w.walton) general(b, w.walton->e_n, 10); }},
+      {"walton_beta", [](csv::Buffer& b, const Row& w) { if (w.walton) general(b, w.walton->beta, 10); }},
+      {"walton_e_t", [](csv::Buffer& b, const Row& w) { if (w.walton) general(b, w.walton->e_t, 10); }},
+  };
+  csv::Buffer o;
+  auto out = std::back_inserter(o);
+  fmt::format_to(out,
+                 "# stickslip calibration: the fitted LSD law and Walton's model against impact angle\n"
+                 "# code_version: {}\n# command: {}\n"
+                 "# integrator: reference (event-located closed-form pieces; error ~1e-12 in beta)\n"
+                 "# law: kappa = {:.10g}, mu = {:.10g}, gamma_t_ratio = {:.10g}, e_n = {:.10g}, end_rule = {}, "
+                 "contact = {}\n",
+                 inv.version, inv.command_line, r.law.kappa, r.law.mu, r.law.gamma_t_ratio, r.law.e_n,
+                 contact::to_string(r.law.end_rule), contact::to_string(r.options.contact));
   if (r.walton)
-    o << "# walton: e_n = " << r.walton->parameters.e_n << ", mu = " << r.walton->parameters.mu
-      << ", beta0 = " << r.walton->parameters.beta0 << "\n";
-  o << "# e_t = (1 - Ihat beta)/(1 + Ihat), Ihat = 2/5: tangential restitution of the centre, no spin before\n"
-    << "angle_deg,e_n,beta,e_t,regime,walton_e_n,walton_beta,walton_e_t\n";
-  for (std::size_t i = 0; i < curve.lsd.size(); ++i) {
-    const auto& p = curve.lsd[i];
-    o << p.angle_deg << ',' << p.e_n << ',' << p.beta << ',' << p.e_t << ',' << to_string(p.regime);
-    if (!curve.walton.empty()) {
-      const auto& w = curve.walton[i];
-      o << ',' << w.e_n << ',' << w.beta << ',' << w.e_t << '\n';
-    } else {
-      o << ",,,\n";
-    }
-  }
-  return o.str();
+    fmt::format_to(out, "# walton: e_n = {:.10g}, mu = {:.10g}, beta0 = {:.10g}\n", r.walton->parameters.e_n,
+                   r.walton->parameters.mu, r.walton->parameters.beta0);
+  fmt::format_to(out,
+                 "# e_t = (1 - Ihat beta)/(1 + Ihat), Ihat = 2/5: tangential restitution of the centre, no spin "
+                 "before\n");
+  o.append(csv::header(columns));
+  for (std::size_t i = 0; i < curve.lsd.size(); ++i)
+    csv::append_row(o, columns, Row{curve.lsd[i], curve.walton.empty() ? nullptr : &curve.walton[i]});
+  return fmt::to_string(o);
 }
 
 std::string lammps_text(const CalibrationResult& r, const Provenance& inv) {
-  std::ostringstream o;
-  o << "# stickslip calibration: the fitted law as LAMMPS gran/hooke/history (k_n = " << r.law.k_n
-    << ", m = " << r.law.mass << ", d = " << r.law.diameter << ")\n"
-    << "# code_version: " << inv.version << "\n# command: " << inv.command_line << "\n"
-    << "# pair gamma_n is per unit m_eff = m/2 and the wall's per unit m_eff = m: both give e_n = " << r.law.e_n
-    << " (overlap rule)\n";
-  for (const auto& l : lammps_lines(r.law)) o << l << '\n';
-  return o.str();
+  std::string o = fmt::format(
+      "# stickslip calibration: the fitted law as LAMMPS gran/hooke/history (k_n = {:g}, m = {:g}, d = {:g})\n"
+      "# code_version: {}\n# command: {}\n"
+      "# pair gamma_n is per unit m_eff = m/2 and the wall's per unit m_eff = m: both give e_n = {:g} (overlap rule)\n",
+      r.law.k_n, r.law.mass, r.law.diameter, inv.version, inv.command_line, r.law.e_n);
+  for (const auto& l : lammps_lines(r.law)) o += l + '\n';
+  return o;
 }
 
 // With --end both: every rule's chi² and parameters, and which one was kept.

@@ -2,18 +2,18 @@
 // averaged over first-touch phases) and cvode (Adams, BDF; rtol 1e-3 … 1e-12), on hard cases,
 // against the reference solver.
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <vector>
 
 #include "app/commands.hpp"
 #include "common/atomic_file.hpp"
+#include "common/csv.hpp"
 #include "common/plot.hpp"
 
 namespace stickslip::app {
@@ -113,7 +113,7 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) 
   const int phases = 16;
   for (const auto& c : cases) {
     const auto ref = solve_impact(c.setup, {});
-    std::fprintf(stderr, "precision: %s (gamma = %.9f deg, beta_ref = %.12f)\n", c.name.c_str(), c.setup.angle_deg, ref.beta);
+    fmt::print(stderr, "precision: {} (gamma = {:.9f} deg, beta_ref = {:.12f})\n", c.name, c.setup.angle_deg, ref.beta);
     for (double n : {10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5}) {
       IntegratorSettings is;
       is.integrator = Integrator::verlet;
@@ -128,28 +128,36 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) 
         points.push_back(measure(c, ref, is, 1, is.rtol));
       }
   }
-  const auto csv = std::filesystem::path(out_dir) / "precision.csv";
-  std::ostringstream o;
-  {
-    o << "# stickslip precision report\n# code_version: " << inv.version << "\n# command: " << inv.command_line << "\n";
-    o << "# reference: event-located closed-form solver (error ~1e-12); e_n target 0.95, overlap rule, pair, gamma_t = 0\n";
-    o << "# verlet: errors over " << phases << " first-touch phases (mean, max) and of the phase-mean beta; cvode: one run\n";
-    o << "# seconds_per_impact: wall time on this machine (noisy, shared); rhs_per_impact: contact-law evaluations\n";
-    o << "case,integrator,setting,beta_err_mean,beta_err_max,beta_phase_mean_err,e_n_err_mean,seconds_per_impact,"
-         "rhs_per_impact\n";
-    char buf[512];
-    for (const auto& p : points) {
-      std::snprintf(buf, sizeof buf, "%s,%s,%.6g,%.4e,%.4e,%.4e,%.4e,%.4e,%.1f\n", p.case_name.c_str(),
-                    p.integrator.c_str(), p.setting, p.beta_err_mean, p.beta_err_max, p.beta_mean_err, p.en_err_mean,
-                    p.seconds_per_impact, p.rhs_per_impact);
-      o << buf;
-    }
-  }
-  files::write_file_atomic(csv, o.str());
-  std::fprintf(stderr, "precision: wrote %s\n", csv.string().c_str());
+  const auto csv_path = std::filesystem::path(out_dir) / "precision.csv";
+  // precision.csv's columns: the case, the integrator and its setting, then the errors against the reference.
+  using csv::general, csv::scientific;
+  const csv::Columns<Point> columns{
+      {"case", [](csv::Buffer& b, const Point& p) { csv::text(b, p.case_name); }},
+      {"integrator", [](csv::Buffer& b, const Point& p) { csv::text(b, p.integrator); }},
+      {"setting", [](csv::Buffer& b, const Point& p) { general(b, p.setting, 6); }},
+      {"beta_err_mean", [](csv::Buffer& b, const Point& p) { scientific(b, p.beta_err_mean, 4); }},
+      {"beta_err_max", [](csv::Buffer& b, const Point& p) { scientific(b, p.beta_err_max, 4); }},
+      {"beta_phase_mean_err", [](csv::Buffer& b, const Point& p) { scientific(b, p.beta_mean_err, 4); }},
+      {"e_n_err_mean", [](csv::Buffer& b, const Point& p) { scientific(b, p.en_err_mean, 4); }},
+      {"seconds_per_impact", [](csv::Buffer& b, const Point& p) { scientific(b, p.seconds_per_impact, 4); }},
+      {"rhs_per_impact", [](csv::Buffer& b, const Point& p) { csv::fixed(b, p.rhs_per_impact, 1); }},
+  };
+  csv::Buffer o;
+  fmt::format_to(std::back_inserter(o),
+                 "# stickslip precision report\n# code_version: {}\n# command: {}\n"
+                 "# reference: event-located closed-form solver (error ~1e-12); e_n target 0.95, overlap rule, pair, "
+                 "gamma_t = 0\n"
+                 "# verlet: errors over {} first-touch phases (mean, max) and of the phase-mean beta; cvode: one run\n"
+                 "# seconds_per_impact: wall time on this machine (noisy, shared); rhs_per_impact: contact-law "
+                 "evaluations\n",
+                 inv.version, inv.command_line, phases);
+  o.append(csv::header(columns));
+  for (const auto& p : points) csv::append_row(o, columns, p);
+  files::write_file_atomic(csv_path, fmt::to_string(o));
+  fmt::print(stderr, "precision: wrote {}\n", csv_path.string());
   if (plot) {
     const auto png = std::filesystem::path(out_dir) / "precision.png";
-    run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_precision.py", {csv.string(), png.string()}, "stickslip precision");
+    run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_precision.py", {csv_path.string(), png.string()}, "stickslip precision");
   }
   return 0;
 }

@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -70,10 +71,10 @@ int run_table(const Provenance& inv, const collision::TableGrid& grid, const std
   const auto progress = [&](long done, long total) {
     const long decile = 10 * done / total;
     if (tty) {
-      std::fprintf(stderr, "\rstickslip table: %ld/%ld series", done, total);
-      if (done == total) std::fprintf(stderr, "\n");
+      fmt::print(stderr, "\rstickslip table: {}/{} series", done, total);
+      if (done == total) fmt::print(stderr, "\n");
     } else if (decile != last_decile) {
-      std::fprintf(stderr, "stickslip table: %ld/%ld series\n", done, total);
+      fmt::print(stderr, "stickslip table: {}/{} series\n", done, total);
     }
     last_decile = decile;
   };
@@ -88,8 +89,8 @@ int run_table(const Provenance& inv, const collision::TableGrid& grid, const std
   }
   beta.commit();
   if (series) series->commit();
-  std::fprintf(stderr, "stickslip table: %zu rows, %ld impacts in %.2f s -> %s\n", table.rows.size(), table.impacts,
-               table.wall_seconds, out_path.c_str());
+  fmt::print(stderr, "stickslip table: {} rows, {} impacts in {:.2f} s -> {}\n", table.rows.size(), table.impacts,
+             table.wall_seconds, out_path);
   return 0;
 }
 

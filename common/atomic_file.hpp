@@ -9,6 +9,7 @@
 // A directory of files (a run's outputs): filled as a temporary sibling `DIR.tmp-PID-XXXX`, every
 // file and the directory fsync'ed, then put in place by commit_directory (see there for what is
 // atomic). remove_stray_temporaries deletes the temporaries a killed writer left.
+#include <fmt/format.h>
 #include <fcntl.h>
 #include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
 #include <sys/file.h>
@@ -45,10 +46,7 @@ inline std::runtime_error os_error(const std::string& what, const fs::path& p, i
 // generator per thread, since the sweep writes several run directories from concurrent threads).
 inline std::string unique_suffix() {
   thread_local std::mt19937_64 bits{std::random_device{}() ^ (static_cast<std::uint64_t>(::getpid()) << 32)};
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "-%ld-%08llx", static_cast<long>(::getpid()),
-                static_cast<unsigned long long>(bits() & 0xffffffffULL));
-  return buf;
+  return fmt::format("-{}-{:08x}", static_cast<long>(::getpid()), bits() & 0xffffffffULL);
 }
 
 inline fs::path directory_of(const fs::path& p) {
@@ -84,7 +82,7 @@ inline void write_file_atomic(const fs::path& target, std::string_view bytes) {
   if (fs::is_directory(target))
     throw std::runtime_error("cannot write " + target.string() + ": it is a directory");
   const fs::path dir = detail::directory_of(target);
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + detail::unique_suffix());
+  const fs::path tmp = dir / fmt::format(".{}.tmp{}", target.filename().string(), detail::unique_suffix());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw detail::os_error("cannot write", tmp, errno);
   try {

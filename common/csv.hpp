@@ -37,6 +37,10 @@ inline void general(Buffer& out, double x, int digits) {
 inline void fixed(Buffer& out, double x, int digits) {
   if (std::isfinite(x)) fmt::format_to(std::back_inserter(out), "{:.{}f}", x, digits);
 }
+// printf's %.{digits}e, or an empty cell.
+inline void scientific(Buffer& out, double x, int digits) {
+  if (std::isfinite(x)) fmt::format_to(std::back_inserter(out), "{:.{}e}", x, digits);
+}
 inline void integer(Buffer& out, long x) { fmt::format_to(std::back_inserter(out), "{}", x); }
 inline void text(Buffer& out, std::string_view s) { out.append(s); }
 

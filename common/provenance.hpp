@@ -1,6 +1,7 @@
 #pragma once
 // Where an output came from: the command line as typed and the code version. Every output file of
 // every subcommand records it.
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -21,7 +22,6 @@ inline bool is_control(char c) { return (c >= 0 && c < 0x20) || c == 0x7f; }
 inline std::string ansi_c_quoted(const std::string& a) {
   std::string q = "$'";
   for (char c : a) {
-    char hex[8];
     if (c == '\\' || c == '\'') {
       q += '\\';
       q += c;
@@ -30,8 +30,7 @@ inline std::string ansi_c_quoted(const std::string& a) {
     } else if (c == '\t') {
       q += "\\t";
     } else if (is_control(c)) {
-      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      q += hex;
+      q += fmt::format("\\x{:02x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
     } else {
       q += c;
     }

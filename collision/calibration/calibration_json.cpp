@@ -1,7 +1,7 @@
 // calibration.json, law.json and the LAMMPS lines of a calibration (calibration.hpp).
+#include <fmt/format.h>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "collision/calibration/calibration.hpp"
 
@@ -94,14 +94,12 @@ json time_step_json(const DtSearchResult& t) {
   if (t.reached) {
     j["steps_per_tc"] = t.steps_per_tc;
     j["dt"] = t.dt;
-    std::ostringstream s;
-    s << "these parameters need N >= " << t.steps_per_tc << " steps per contact (dt <= t_c/" << t.steps_per_tc
-      << ") for |beta - beta_ref| and |e_n - e_n,ref| <= " << t.options.tolerance << " at every first-touch phase";
-    j["statement"] = s.str();
+    j["statement"] = fmt::format(
+        "these parameters need N >= {:g} steps per contact (dt <= t_c/{:g}) for |beta - beta_ref| and "
+        "|e_n - e_n,ref| <= {:g} at every first-touch phase",
+        t.steps_per_tc, t.steps_per_tc, t.options.tolerance);
   } else {
-    std::ostringstream s;  // (a stream, not string +: GCC 12 warns falsely on that temporary, -Wrestrict)
-    s << "no N <= " << t.options.max_steps_per_tc << " meets the tolerance";
-    j["statement"] = s.str();
+    j["statement"] = fmt::format("no N <= {:g} meets the tolerance", t.options.max_steps_per_tc);
   }
   return j;
 }
@@ -126,15 +124,13 @@ std::vector<std::string> lammps_lines(const contact::LsdParameters& law) {
   auto wc = contact::coefficients(law, contact::ContactKind::wall);
   // gran/hooke/history: Kn Kt gamma_n gamma_t xmu dampflag; gamma per unit effective mass, as here.
   // (+ 0.0: e_n = 1 gives γ = −ln 1 · … = −0, which LAMMPS would read as it is but a reader would not.)
-  std::ostringstream pair, wall;
   for (auto* c : {&pc, &wc}) c->gamma_n += 0.0, c->gamma_t += 0.0;
-  pair.precision(17);
-  wall.precision(17);
-  pair << "pair_style gran/hooke/history " << pc.k_n << ' ' << pc.k_t << ' ' << pc.gamma_n << ' ' << pc.gamma_t << ' '
-       << pc.mu << " 1";
-  wall << "fix wall all wall/gran hooke/history " << wc.k_n << ' ' << wc.k_t << ' ' << wc.gamma_n << ' ' << wc.gamma_t
-       << ' ' << wc.mu << " 1 zplane 0.0 NULL";
-  std::vector<std::string> lines{pair.str(), "pair_coeff * *", wall.str()};
+  std::vector<std::string> lines{
+      fmt::format("pair_style gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1", pc.k_n, pc.k_t,
+                  pc.gamma_n, pc.gamma_t, pc.mu),
+      "pair_coeff * *",
+      fmt::format("fix wall all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane 0.0 NULL",
+                  wc.k_n, wc.k_t, wc.gamma_n, wc.gamma_t, wc.mu)};
   if (law.end_rule == contact::EndRule::force)
     lines.insert(lines.begin(), "# the fit used the force end rule; LAMMPS gran/hooke/history has only the overlap rule");
   return lines;

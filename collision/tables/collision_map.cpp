@@ -1,5 +1,6 @@
 #include "collision/tables/collision_map.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -25,25 +26,22 @@ void require_restitution_input(const contact::LsdParameters& law) {
 }
 
 std::string describe_law(const contact::LsdParameters& law) {
-  std::ostringstream s;
-  s.precision(10);
-  s << "kappa=" << law.kappa << " mu=" << law.mu << " e_n=" << law.e_n << " end_rule=" << contact::to_string(law.end_rule)
-    << " gamma_t_ratio=" << law.gamma_t_ratio;
-  return s.str();
+  return fmt::format("kappa={:.10g} mu={:.10g} e_n={:.10g} end_rule={} gamma_t_ratio={:.10g}", law.kappa, law.mu,
+                     law.e_n, contact::to_string(law.end_rule), law.gamma_t_ratio);
 }
 
 std::string describe_integrator(const IntegratorSettings& is, const PhaseSeries& series, const MapGrid& grid,
                                 const std::string& note) {
-  std::ostringstream s;
-  s << to_string(is.integrator);
+  std::string s(to_string(is.integrator));
   if (is.integrator == Integrator::verlet)
-    s << " steps_per_tc=" << is.steps_per_tc << " resolved in the first-touch phase (" << series.node_phases().size()
-      << " phase nodes in " << series.branch_count() << " step-count branches, linear in phase within a branch, "
-      << "bisected from " << grid.phase_nodes << " per step to a midpoint miss <= " << grid.phase_tolerance
-      << " or width " << grid.min_phase_width << (note.empty() ? "" : "; ") << note << ")";
+    s += fmt::format(
+        " steps_per_tc={:g} resolved in the first-touch phase ({} phase nodes in {} step-count branches, linear in "
+        "phase within a branch, bisected from {} per step to a midpoint miss <= {:g} or width {:g}{}{})",
+        is.steps_per_tc, series.node_phases().size(), series.branch_count(), grid.phase_nodes, grid.phase_tolerance,
+        grid.min_phase_width, note.empty() ? "" : "; ", note);
   else if (is.integrator != Integrator::reference)
-    s << " rtol=" << is.rtol << " atol_scale=" << is.atol_scale;
-  return s.str();
+    s += fmt::format(" rtol={:g} atol_scale={:g}", is.rtol, is.atol_scale);
+  return s;
 }
 
 // The value after "name=" in the table's header lines, or NaN when absent.
@@ -269,16 +267,19 @@ CollisionMap CollisionMap::build(const contact::LsdParameters& law, const Integr
   PhaseSeries pair = series_of(law, ContactKind::pair, pair_integrator, grid, &pair_note);
   PhaseSeries wall = series_of(law, ContactKind::wall, wall_integrator, grid, &wall_note);
 
-  std::ostringstream p;
-  p << "collision map (computed): integrator pair " << describe_integrator(pair_integrator, pair, grid, pair_note)
-    << ", wall " << describe_integrator(wall_integrator, wall, grid, wall_note) << "; gamma nodes from 0 to " << last
-    << " deg spaced min(" << grid.step_deg << " deg, " << grid.grazing_fraction << " (90 deg - gamma))";
+  std::string p = fmt::format(
+      "collision map (computed): integrator pair {}, wall {}; gamma nodes from 0 to {:g} deg spaced min({:g} deg, "
+      "{:g} (90 deg - gamma))",
+      describe_integrator(pair_integrator, pair, grid, pair_note), describe_integrator(wall_integrator, wall, grid, wall_note),
+      last, grid.step_deg, grid.grazing_fraction);
   if (grid.refine_step_deg > 0)
-    p << " + boundary and +-" << grid.refine_window_deg << " deg at " << grid.refine_step_deg
-      << " deg around each regime boundary (reference, bisected to 1e-9 deg)";
-  p << ", beta(90 deg) = -1 limit; Steffen interpolation within each regime; regimes of the reference map; " << describe_law(law)
-    << "; code_version " << kVersion;
-  return CollisionMap(std::move(pair), std::move(wall), p.str(), cpu_seconds() - c0);
+    p += fmt::format(" + boundary and +-{:g} deg at {:g} deg around each regime boundary (reference, bisected to 1e-9 deg)",
+                     grid.refine_window_deg, grid.refine_step_deg);
+  p += fmt::format(
+      ", beta(90 deg) = -1 limit; Steffen interpolation within each regime; regimes of the reference map; {}; "
+      "code_version {}",
+      describe_law(law), kVersion);
+  return CollisionMap(std::move(pair), std::move(wall), std::move(p), cpu_seconds() - c0);
 }
 
 CollisionMap CollisionMap::from_csv(const std::string& table_path, const contact::LsdParameters& law) {
@@ -299,12 +300,12 @@ CollisionMap CollisionMap::from_csv(const std::string& table_path, const contact
   PhaseSeries pair(table.series(key));
   key.contact = ContactKind::wall;
   PhaseSeries wall(table.series(key));
-  std::ostringstream p;
-  p << "collision map (table " << table_path << "): " << integrator << "; "
-    << header_line(table.metadata(), "refinement") << "; table " << header_line(table.metadata(), "code_version")
-    << "; beta(90 deg) = -1 limit; Steffen interpolation within each regime; regimes from the rows; " << describe_law(law)
-    << "; code_version " << kVersion;
-  return CollisionMap(std::move(pair), std::move(wall), p.str(), cpu_seconds() - c0);
+  std::string p = fmt::format(
+      "collision map (table {}): {}; {}; table {}; beta(90 deg) = -1 limit; Steffen interpolation within each "
+      "regime; regimes from the rows; {}; code_version {}",
+      table_path, integrator, header_line(table.metadata(), "refinement"),
+      header_line(table.metadata(), "code_version"), describe_law(law), kVersion);
+  return CollisionMap(std::move(pair), std::move(wall), std::move(p), cpu_seconds() - c0);
 }
 
 const AngleSeries& CollisionMap::series(ContactKind kind) const {

@@ -2,6 +2,7 @@
 
 #include "common/csv.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -52,10 +53,8 @@ BetaLookup BetaLookup::from_csv(const std::string& path) {
       lookup.series_.push_back(std::make_unique<Entry>(
           Entry{s.key, AngleSeries::from_node_regimes(std::move(s.angle), std::move(s.e_n), std::move(s.beta), s.regime)}));
     } catch (const std::invalid_argument& e) {
-      std::ostringstream msg;
-      msg << path << ": series kappa=" << s.key.kappa << " mu=" << s.key.mu << " e_n=" << s.key.e_n << " "
-          << contact::to_string(s.key.contact) << ": " << e.what();
-      throw std::runtime_error(msg.str());
+      throw std::runtime_error(fmt::format("{}: series kappa={:g} mu={:g} e_n={:g} {}: {}", path, s.key.kappa,
+                                           s.key.mu, s.key.e_n, contact::to_string(s.key.contact), e.what()));
     }
   }
   if (lookup.series_.empty()) throw std::runtime_error(path + ": no rows");
@@ -68,10 +67,10 @@ const AngleSeries& BetaLookup::series(const Key& k) const {
     if (close(s->key.kappa, k.kappa) && close(s->key.mu, k.mu) && close(s->key.e_n, k.e_n) &&
         s->key.end_rule == k.end_rule && s->key.contact == k.contact)
       return s->series;
-  std::ostringstream msg;
-  msg << "kappa=" << k.kappa << " mu=" << k.mu << " e_n=" << k.e_n << " end_rule=" << contact::to_string(k.end_rule)
-      << " contact=" << contact::to_string(k.contact);
-  throw contact::ParameterError("table series", msg.str(), "a (kappa, mu, e_n, end_rule, contact) present in the table");
+  throw contact::ParameterError("table series",
+                                fmt::format("kappa={:g} mu={:g} e_n={:g} end_rule={} contact={}", k.kappa, k.mu, k.e_n,
+                                            contact::to_string(k.end_rule), contact::to_string(k.contact)),
+                                "a (kappa, mu, e_n, end_rule, contact) present in the table");
 }
 
 double BetaLookup::beta(const Key& key, double angle_deg) const { return series(key).beta(angle_deg); }

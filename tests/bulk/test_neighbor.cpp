@@ -88,7 +88,9 @@ TEST(NeighborList, FindsEveryPairWithinTheCutoffWithItsPeriodicImage) {
     for (std::size_t e = 0; e < rebuilt.size(); ++e) {
       const bool carried = before.count({rebuilt.owner[e], rebuilt.partner[e]}) == 1;
       EXPECT_EQ(rebuilt.touch[e], carried ? kTouching : kApart);
-      if (carried) EXPECT_EQ(rebuilt.history[e].x, rebuilt.owner[e]);
+      if (carried) {
+        EXPECT_EQ(rebuilt.history[e].x, rebuilt.owner[e]);
+      }
     }
   }
 }
