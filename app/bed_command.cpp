@@ -52,6 +52,17 @@ void require_path(const char* option, const std::optional<std::string>& value) {
   if (value && value->empty()) throw contact::ParameterError(option, "\"\"", "a non-empty path");
 }
 
+// The checkpoint of `--restart DIR`; a finished run that kept none is refused by name (its
+// summary.json stands, there is nothing to continue from).
+bulk::Bed restart_checkpoint(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(fs::path(dir) / "checkpoint.bin") && fs::is_regular_file(fs::path(dir) / "summary.json"))
+    throw contact::ParameterError("--restart", dir,
+                                  "a run directory with a checkpoint: " + dir + " holds a finished run that kept no "
+                                  "checkpoint.bin (its summary.json stands; a run keeps it with --keep checkpoint)");
+  return bulk::read_checkpoint(dir);
+}
+
 }  // namespace
 
 int run_bed(const Provenance& inv, const BedOptions& o) {
@@ -62,6 +73,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   require_path("--restart", o.restart_dir);
   require_path("--export-lammps", o.export_lammps);
   require_total_time(o.time);
+  const KeptFiles keep = parse_keep(o.keep, KeptFiles{});
   if (o.stop_at && !(std::isfinite(*o.stop_at) && *o.stop_at > 0))
     throw contact::ParameterError("--stop-at", *o.stop_at, "> 0 (a simulated time)");
   // A restart continues the checkpoint's scene; only its engine may change (--set engine=...).
@@ -85,7 +97,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   Bed bed;
   bool restarted = false;
   if (o.restart_dir) {
-    bed = read_checkpoint(*o.restart_dir);
+    bed = restart_checkpoint(*o.restart_dir);
     restarted = true;
     if (switch_engine) bed.continue_with(*switch_engine);
     if (bed.finished())
@@ -129,7 +141,7 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
     completed = run_in_directory(bed, run_dir, info, same_run,
                                  o.quiet ? std::function<void(const Progress&)>{}
                                          : std::function<void(const Progress&)>(bar),
-                                 o.stop_at.value_or(0.0), !o.no_plots);
+                                 o.stop_at.value_or(0.0), !o.no_plots, 0.0, keep);
   } catch (const BlowUp&) {
     if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
     throw;
@@ -141,8 +153,9 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
     return 0;
   }
   const double rate = info.wall_seconds > 0 ? bed.work() / info.wall_seconds : 0.0;
-  std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv, contacts.csv (%.3g %s/s)\n", out.c_str(),
-               rate, std::string(bed.engine().work_unit()).c_str());
+  std::fprintf(stderr, "stickslip bed: wrote %s/summary.json, profiles.csv%s%s (%.3g %s/s)\n", out.c_str(),
+               keep.contacts ? ", contacts.csv" : "", keep.checkpoint ? ", checkpoint.bin" : "", rate,
+               std::string(bed.engine().work_unit()).c_str());
   return 0;
 }
 

@@ -25,6 +25,9 @@ Subcommand add_bed(CLI::App& app) {
                   "for the contact analysis (default 0.01; 0: none)");
   bed->add_option("--lammps-dump-limit", o->lammps_dump_limit_gb,
                   "with --export-lammps: the most the deck's dumps may take, in GB (default 4)");
+  bed->add_option("--keep", o->keep, "what a finished run keeps besides summary.json, profiles.csv and "
+                                      "beta_table.csv: a comma list of contacts (contacts.csv), checkpoint "
+                                      "(checkpoint.bin), or none (default: contacts,checkpoint)");
   bed->add_flag("--no-plots,--no-plot", o->no_plots, "do not make the PNG plots");
   bed->add_flag("--quiet", o->quiet, "no progress bar");
   bed->add_flag("--force", o->force, "replace the outputs of another run in the --out directory");

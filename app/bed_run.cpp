@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 namespace stickslip::app {
 
@@ -48,9 +49,33 @@ bulk::Scene checked_scene(const nlohmann::json& scene_json, const std::optional<
   return scene;
 }
 
+bulk::KeptFiles parse_keep(const std::optional<std::string>& text, const bulk::KeptFiles& defaults) {
+  if (!text) return defaults;
+  if (*text == "none") return {false, false};
+  bulk::KeptFiles keep{false, false};
+  std::stringstream list(*text);
+  std::string item;
+  bool any = false;
+  while (std::getline(list, item, ',')) {
+    if (item == "contacts") keep.contacts = true;
+    else if (item == "checkpoint") keep.checkpoint = true;
+    else throw contact::ParameterError("--keep", *text, "a comma list of contacts, checkpoint (or none)");
+    any = true;
+  }
+  if (!any || text->back() == ',')
+    throw contact::ParameterError("--keep", *text, "a comma list of contacts, checkpoint (or none)");
+  return keep;
+}
+
+std::string keep_text(const bulk::KeptFiles& keep) {
+  if (keep.contacts && keep.checkpoint) return "contacts,checkpoint";
+  if (keep.contacts) return "contacts";
+  return keep.checkpoint ? "checkpoint" : "none";
+}
+
 bool run_in_directory(bulk::Bed& bed, const bulk::RunDirectory& dir, bulk::RunInfo& info, bool continues_dir,
                       const std::function<void(const bulk::Progress&)>& on_progress, double stop_at, bool plots,
-                      double checkpoint_wall_seconds) {
+                      double checkpoint_wall_seconds, const bulk::KeptFiles& keep) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   auto last_checkpoint_wall = t0;
@@ -85,7 +110,7 @@ bool run_in_directory(bulk::Bed& bed, const bulk::RunDirectory& dir, bulk::RunIn
     dir.checkpoint(bed);
     return false;
   }
-  dir.finish(bulk::record_of(bed), info, plots, &bed);
+  dir.finish(bulk::record_of(bed), info, plots, &bed, keep);
   return true;
 }
 

@@ -55,6 +55,7 @@ struct BedOptions {
   bool no_plots = false;
   bool quiet = false;
   bool force = false;                        // --force: replace an existing --out directory of another run
+  std::optional<std::string> keep;           // --keep contacts,checkpoint | none (default: both)
 };
 Subcommand add_bed(CLI::App& app);
 int run_bed(const Provenance& inv, const BedOptions& options);
@@ -80,6 +81,7 @@ struct SweepOptions {
   std::optional<std::string> out_dir;      // --out DIR
   std::optional<int> jobs;                 // --jobs N (default: the cores)
   std::optional<std::string> restart_dir;  // --restart DIR
+  std::optional<std::string> keep;         // --keep contacts,checkpoint | none (default: none)
   bool no_plots = false;
   bool quiet = false;
   bool force = false;

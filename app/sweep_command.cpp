@@ -261,8 +261,8 @@ struct Outcome {
 };
 
 // One point, in DIR/points/<id>: kept if finished, continued from its checkpoint, or started.
-Outcome run_point(const fs::path& dir, const Point& p, const Provenance& provenance, bool plots, std::size_t index,
-                  SweepProgress& progress) {
+Outcome run_point(const fs::path& dir, const Point& p, const Provenance& provenance, bool plots,
+                  const bulk::KeptFiles& keep, std::size_t index, SweepProgress& progress) {
   const fs::path point_dir = dir / "points" / p.id;
   json summary;
   if (finished_point(point_dir, p, summary)) {
@@ -288,7 +288,7 @@ Outcome run_point(const fs::path& dir, const Point& p, const Provenance& provena
       [&](const bulk::Progress& pr) {
         progress.progressed(index, pr.planned_steps > 0 ? double(pr.steps) / double(pr.planned_steps) : 1.0);
       },
-      0.0, plots, interval);
+      0.0, plots, interval, keep);
   summary = json::parse(files::read_file(point_dir / "summary.json"));
   char took[64];
   std::snprintf(took, sizeof took, "(%s%s)", resumed ? "resumed, " : "", format_seconds(info.wall_seconds).c_str());
@@ -328,13 +328,14 @@ void write_sweep_csv(const fs::path& dir, const Provenance& provenance, const st
 
 json sweep_record(const Provenance& provenance, const std::optional<std::string>& scene_file,
                   const std::vector<std::string>& settings, const json& base_scene, const std::vector<VaryList>& vary,
-                  const std::vector<Point>& points) {
+                  const std::vector<Point>& points, const bulk::KeptFiles& keep) {
   json j;
   j["code_version"] = provenance.version;
   j["command"] = provenance.command_line;
   j["scene_file"] = scene_file ? json(relative_to_repository(*scene_file)) : json(nullptr);
   j["settings"] = settings;
   j["base_scene"] = base_scene;  // the scene file with the --set overrides: a restart needs nothing else
+  j["keep"] = keep_text(keep);    // what a finished point keeps besides its summary (--keep)
   j["vary"] = json::array();
   for (const auto& v : vary) j["vary"].push_back({{"key", v.key}, {"values", v.values}});
   j["points"] = json::array();
@@ -382,12 +383,15 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
   fs::path dir;
   json record;  // DIR/sweep.json of a restart
   if (o.jobs && *o.jobs < 1) throw ParameterError("--jobs", std::to_string(*o.jobs), "at least 1");
+  // A finished point keeps summary.json, profiles.csv, beta_table.csv; contacts.csv and its final
+  // checkpoint.bin only when asked (a running point checkpoints all the same, for --restart).
+  bulk::KeptFiles keep = parse_keep(o.keep, {false, false});
   if (o.restart_dir) {
     if (o.restart_dir->empty()) throw ParameterError("--restart", "\"\"", "a sweep directory");
-    if (o.scene_file || !o.settings.empty() || !o.vary.empty() || o.out_dir || o.force)
+    if (o.scene_file || !o.settings.empty() || !o.vary.empty() || o.out_dir || o.force || o.keep)
       throw ParameterError("--restart", *o.restart_dir,
                            "alone: a restart continues the sweep recorded in DIR/sweep.json (no --scene, --set, "
-                           "--vary, --out or --force)");
+                           "--vary, --out, --keep or --force)");
     dir = *o.restart_dir;
     try {
       record = json::parse(files::read_file(dir / "sweep.json"));
@@ -395,6 +399,8 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
       for (const auto& v : record.at("vary"))
         vary.push_back({v.at("key").get<std::string>(), v.at("values").get<std::vector<std::string>>()});
       settings = record.at("settings").get<std::vector<std::string>>();
+      // A sweep.json without "keep" was made before --keep, when every point kept both files.
+      keep = parse_keep(record.value("keep", std::string("contacts,checkpoint")), keep);
     } catch (const std::exception& e) {
       throw ParameterError("--restart", *o.restart_dir, "a sweep directory with a readable sweep.json (" +
                                                             std::string(e.what()) + ")");
@@ -429,17 +435,7 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
   std::string setup_error;
   if (ranks.root()) {
     try {
-      if (dir.filename().empty() || dir.filename() == "." || dir.filename() == "..")
-        throw ParameterError("--out", dir.string(), "a directory name (not empty, '.' or '..', no trailing '/')");
-      if (fs::exists(fs::symlink_status(dir)) && !fs::is_directory(dir))
-        throw ParameterError("--out", dir.string(), "a directory (it exists and is not a directory)");
-      require_creatable_directory("--out", dir);
-      fs::path lock_path = dir;
-      lock_path += ".lock";
-      if (!dir.parent_path().empty()) fs::create_directories(dir.parent_path());
-      if (!lock.try_lock(lock_path))
-        throw ParameterError("--out", dir.string(),
-                             "a directory no other sweep is writing (" + lock_path.string() + " is locked)");
+      bulk::claim_output_directory("--out", dir.string(), lock, "a running stickslip sweep");
       if (!o.restart_dir && fs::exists(dir)) {
         if (!o.force)
           throw ParameterError("--out", dir.string(), "a new directory: it exists; pass --force to replace it or "
@@ -449,7 +445,7 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
       fs::create_directories(dir / "points");
       if (!o.restart_dir)
         files::write_file_atomic(dir / "sweep.json",
-                                 sweep_record(provenance, scene_file, settings, base_scene, vary, points).dump(2) + "\n");
+                                 sweep_record(provenance, scene_file, settings, base_scene, vary, points, keep).dump(2) + "\n");
     } catch (const ParameterError& e) {
       setup = 2;
       setup_error = std::string("stickslip: error: ") + e.what() + "\n";
@@ -492,7 +488,7 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
     for (std::size_t k = next++; k < mine.size(); k = next++) {
       const std::size_t i = mine[k];
       try {
-        outcomes[i] = run_point(dir, points[i], provenance, !o.no_plots, i, progress);
+        outcomes[i] = run_point(dir, points[i], provenance, !o.no_plots, keep, i, progress);
       } catch (const std::exception& e) {
         outcomes[i] = {json(nullptr), e.what()};
         progress.finished(i, points[i].id, std::string("FAILED: ") + e.what(), true);
@@ -553,6 +549,10 @@ Subcommand add_sweep(CLI::App& app) {
                                        "ranks of a machine)");
   sweep->add_option("--restart", o->restart_dir, "continue the interrupted sweep in DIR (finished points kept, "
                                                  "the others resumed from their checkpoints)");
+  sweep->add_option("--keep", o->keep, "what a finished point keeps besides summary.json, profiles.csv and "
+                                        "beta_table.csv: a comma list of contacts (contacts.csv), checkpoint "
+                                        "(checkpoint.bin), or none (default: none; a running point checkpoints "
+                                        "all the same, for --restart)");
   sweep->add_flag("--no-plots,--no-plot", o->no_plots, "no PNG plots (neither the points' nor the sweep's)");
   sweep->add_flag("--quiet", o->quiet, "no progress on stderr");
   sweep->add_flag("--force", o->force, "replace an existing --out directory");

@@ -53,7 +53,7 @@ RunRecord record_of(const Bed& bed) {
           describe(bed.engine()), sample_interval_taken(bed)};
 }
 
-void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& info) {
+void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& info, const KeptFiles& keep) {
   fs::create_directories(dir);
   const RunStatistics stats = statistics_of(run);
   const std::string header = csv_header(run, info);
@@ -61,7 +61,7 @@ void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& 
   // Each file atomically; the directory as a whole is put in place by RunDirectory::finish.
   write_file_atomic(fs::path(dir) / "beta_table.csv", beta_table_csv(header, run.engine, beta_rows));
   write_file_atomic(fs::path(dir) / "profiles.csv", profiles_csv(header, stats.bed));
-  write_file_atomic(fs::path(dir) / "contacts.csv", contacts_csv(header, run.log));
+  if (keep.contacts) write_file_atomic(fs::path(dir) / "contacts.csv", contacts_csv(header, run.log));
   write_file_atomic(fs::path(dir) / "summary.json", summary_json(run, info, stats));
 }
 
@@ -74,30 +74,39 @@ void write_checkpoint(const std::string& dir, const Bed& bed) {
   write_file_atomic(fs::path(dir) / "checkpoint.bin", bed.serialize());
 }
 
-RunDirectory::RunDirectory(const std::string& dir, bool same_run, bool force) : dir_(dir) {
+void claim_output_directory(const std::string& option, const std::string& dir, files::FileLock& lock,
+                            const std::string& holder) {
   const fs::path target(dir);
   if (target.filename().empty() || target.filename() == "." || target.filename() == "..")
-    throw contact::ParameterError("--out", dir, "a directory name (not empty, '.' or '..', no trailing '/')");
+    throw contact::ParameterError(option, dir, "a directory name (not empty, '.' or '..', no trailing '/')");
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  files::require_creatable_directory(option, parent, dir);
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (!fs::is_directory(parent))
-    throw contact::ParameterError("--out", dir, "a path whose parent " + parent.string() + " is a writable directory");
+    throw contact::ParameterError(option, dir, "a path whose parent " + parent.string() + " is a writable directory");
   if (fs::exists(fs::symlink_status(target)) && !fs::is_directory(target))
-    throw contact::ParameterError("--out", dir, "a directory (" + dir + " exists and is not a directory)");
+    throw contact::ParameterError(option, dir, "a directory (" + dir + " exists and is not a directory)");
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw contact::ParameterError(option, dir, "a path in a writable directory (" + parent.string() + " is not writable)");
   fs::path lock_path = target;
   lock_path += ".lock";
-  if (::access(parent.c_str(), W_OK) != 0)
-    throw contact::ParameterError("--out", dir, "a path in a writable directory (" + parent.string() + " is not writable)");
-  if (!lock_.try_lock(lock_path))
-    throw contact::ParameterError("--out", dir,
-                                  "a directory no other run is writing (" + lock_path.string() + " is locked by a running stickslip bed)");
+  if (!lock.try_lock(lock_path))
+    throw contact::ParameterError(option, dir,
+                                  "a directory no other run is writing (" + lock_path.string() + " is locked by " +
+                                      holder + ")");
+}
+
+RunDirectory::RunDirectory(const std::string& dir, bool same_run, bool force) : dir_(dir) {
+  const fs::path target(dir);
+  claim_output_directory("--out", dir, lock_, "a running stickslip bed");
   files::remove_stray_temporaries(target);
   if (fs::exists(target) && !same_run && !force)
     throw contact::ParameterError("--out", dir,
                                   "a new directory: " + dir + " exists (another run's outputs); pass --force to replace it");
   // The staging directory is created beside DIR: fail now, not after the run, if that cannot be done.
   const fs::path probe = files::make_staging_directory(target);
+  std::error_code ec;
   fs::remove(probe, ec);
 }
 
@@ -118,11 +127,12 @@ void RunDirectory::checkpoint(const Bed& bed) const {
   }
 }
 
-void RunDirectory::finish(const RunRecord& run, const RunInfo& info, bool plots, const Bed* checkpoint_of) const {
+void RunDirectory::finish(const RunRecord& run, const RunInfo& info, bool plots, const Bed* checkpoint_of,
+                          const KeptFiles& keep) const {
   const fs::path staged = files::make_staging_directory(dir_);
   try {
-    if (checkpoint_of) write_checkpoint(staged.string(), *checkpoint_of);
-    write_outputs(staged.string(), run, info);
+    if (checkpoint_of && keep.checkpoint) write_checkpoint(staged.string(), *checkpoint_of);
+    write_outputs(staged.string(), run, info, keep);
     if (plots && !write_plots(staged.string())) {
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(staged))

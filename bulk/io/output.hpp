@@ -48,9 +48,18 @@ struct RunRecord {
 };
 RunRecord record_of(const Bed& bed);  // refers into `bed` for the scene and the log
 
-// summary.json, profiles.csv, contacts.csv, beta_table.csv in `dir` (created if missing; the
-// staging directory of RunDirectory::finish).
-void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& info);
+// The files of a finished run that may be left out (bulk/README.md "Outputs"): the per-contact
+// records (contacts.csv, ~15 kB per simulated time unit of the default scene) and the final
+// checkpoint (checkpoint.bin, which holds the contact log too). Every statistic of summary.json is
+// computed from the run in memory, so it is the same whichever are kept.
+struct KeptFiles {
+  bool contacts = true;
+  bool checkpoint = true;
+};
+
+// summary.json, profiles.csv, beta_table.csv and (with keep.contacts) contacts.csv in `dir`
+// (created if missing; the staging directory of RunDirectory::finish).
+void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& info, const KeptFiles& keep = {});
 
 // The profile plots (PNG) through bulk/io/plot_profiles.py; returns false with a warning on stderr
 // when python3 with matplotlib is not available.
@@ -60,6 +69,13 @@ bool write_plots(const std::string& dir);
 // whole by RunDirectory::checkpoint).
 void write_checkpoint(const std::string& dir, const Bed& bed);
 Bed read_checkpoint(const std::string& dir);  // validated; throws std::runtime_error
+
+// DIR claimed as the output directory of a run or of a sweep, before any computation: a directory
+// name (not empty, '.' or '..', no trailing '/'), not an existing file, its parent a directory that
+// exists or can be made (made here) and is writable; DIR.lock taken in `lock` (`holder`: who holds it
+// when it is locked, for the message). Throws contact::ParameterError naming `option`.
+void claim_output_directory(const std::string& option, const std::string& dir, files::FileLock& lock,
+                            const std::string& holder);
 
 // The output directory DIR of one run, held for the run's lifetime:
 //  - a second run into DIR is refused while this one lives (flock on DIR.lock, released at exit,
@@ -80,10 +96,12 @@ class RunDirectory {
   const std::string& path() const { return dir_; }
   // DIR becomes a directory holding only checkpoint.bin of `bed`.
   void checkpoint(const Bed& bed) const;
-  // DIR becomes the finished run: checkpoint.bin (of `checkpoint_of`, when given), summary.json,
-  // profiles.csv, contacts.csv, beta_table.csv and, with `plots`, the PNG plots (a failing plot
-  // leaves none of the PNGs and does not fail the run).
-  void finish(const RunRecord& run, const RunInfo& info, bool plots, const Bed* checkpoint_of) const;
+  // DIR becomes the finished run: checkpoint.bin (of `checkpoint_of`, when given and kept),
+  // summary.json, profiles.csv, contacts.csv (when kept), beta_table.csv and, with `plots`, the PNG
+  // plots (a failing plot leaves none of the PNGs and does not fail the run). A checkpoint of the
+  // run written before is gone then unless kept.
+  void finish(const RunRecord& run, const RunInfo& info, bool plots, const Bed* checkpoint_of,
+              const KeptFiles& keep = {}) const;
 
  private:
   std::string dir_;

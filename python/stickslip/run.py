@@ -7,7 +7,8 @@ __all__ = ["Run", "read_run"]
 
 class Run:
     """summary: summary.json (dict). profiles, contacts: profiles.csv, contacts.csv as numpy structured
-    arrays (run.profiles["T_x"], run.profiles.dtype.names); an empty cell is NaN. metadata: the
+    arrays (run.profiles["T_x"], run.profiles.dtype.names); an empty cell is NaN; contacts is None for a
+    run that kept no contacts.csv (a sweep point without --keep contacts). metadata: the
     files' "# key: value" header (code_version, command, engine, dt, scene, ...). path: the directory
     (None for a run_bed(out=None) whose temporary directory is gone)."""
 
@@ -15,8 +16,9 @@ class Run:
         self.path, self.summary, self.profiles, self.contacts, self.metadata = path, summary, profiles, contacts, metadata
 
     def __repr__(self):
-        return "stickslip.Run(path=%r, engine=%r, %d profile bins, %d contacts)" % (
-            self.path, self.summary.get("engine"), len(self.profiles), len(self.contacts))
+        return "stickslip.Run(path=%r, engine=%r, %d profile bins, %s contacts)" % (
+            self.path, self.summary.get("engine"), len(self.profiles),
+            "no" if self.contacts is None else len(self.contacts))
 
 
 def _column(values):
@@ -71,5 +73,6 @@ def read_run(directory, keep_path=True):
     with open(summary_path, encoding="utf-8") as f:
         summary = json.load(f)
     profiles, metadata = read_csv(os.path.join(directory, "profiles.csv"))
-    contacts, _ = read_csv(os.path.join(directory, "contacts.csv"))
+    contacts_path = os.path.join(directory, "contacts.csv")  # absent where the run kept none (--keep)
+    contacts = read_csv(contacts_path)[0] if os.path.isfile(contacts_path) else None
     return Run(directory if keep_path else None, summary, profiles, contacts, metadata)

@@ -95,6 +95,21 @@ def test_read_run_reads_a_cli_run(runs):
         stickslip.read_run(cli / "nope")
 
 
+def test_read_run_of_a_run_that_kept_no_contacts(runs, tmp_path):
+    """`--keep none`: no contacts.csv, Run.contacts is None; the summary and profiles are the default run's."""
+    cli, _, run = runs
+    lean = tmp_path / "lean"
+    r = run_cli(["bed", "--scene", SMALL_SCENE, "--set", "seed=7", "--set", "engine=" + run.summary["scene"]["engine"],
+                 "--out", lean, "--quiet", "--no-plots", "--keep", "none"])
+    assert r.exit_code == 0, r.err
+    assert files_in(lean) == ["beta_table.csv", "profiles.csv", "summary.json"]
+    kept_none = stickslip.read_run(lean)
+    assert kept_none.contacts is None and "no contacts" in repr(kept_none)
+    assert len(stickslip.read_run(cli).contacts) > 0
+    assert comparable_summary(lean / "summary.json") == comparable_summary(cli / "summary.json")
+    assert without_command((lean / "profiles.csv").read_text()) == without_command((cli / "profiles.csv").read_text())
+
+
 @pytest.mark.parametrize("key,value", [("law.mu", -1), ("number_density", 0), ("stages.0.steps_per_tc", 0.5)])
 def test_a_bad_value_is_refused_in_the_clis_words(key, value, tmp_path):
     r = run_cli(["bed", "--set", "%s=%s" % (key, value), "--out", tmp_path / "cli", "--quiet", "--no-plots"])

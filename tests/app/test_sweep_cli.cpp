@@ -2,6 +2,8 @@
 // summary.json, a point against a plain `stickslip bed`, an interrupted sweep continued with
 // --restart, refused inputs, and (when mpirun is installed) two MPI ranks against one.
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <unistd.h>
 
 #include <chrono>
@@ -114,8 +116,10 @@ TEST(SweepCli, ATwoByTwoSweepWritesFourPointsAndTheirSummariesAsRows) {
   for (std::size_t i = 0; i < 4; ++i) {
     const std::string id = record.at("points")[i].at("id");
     const fs::path point = w / "sw" / "points" / id;
-    for (const char* f : {"summary.json", "profiles.csv", "contacts.csv", "beta_table.csv", "checkpoint.bin"})
+    for (const char* f : {"summary.json", "profiles.csv", "beta_table.csv"})
       EXPECT_TRUE(fs::is_regular_file(point / f)) << point / f;
+    for (const char* f : {"contacts.csv", "checkpoint.bin"})  // only with --keep
+      EXPECT_FALSE(fs::exists(point / f)) << point / f;
     ASSERT_EQ(t.rows[i].size(), t.header.size());
     EXPECT_EQ(t.rows[i][0], expected_values[i].first);
     EXPECT_EQ(t.rows[i][1], expected_values[i].second);
@@ -224,6 +228,43 @@ TEST(SweepCli, AnInterruptedSweepContinuedWithRestartGivesTheUninterruptedTable)
   EXPECT_EQ(comparable(read_table(w / "cut" / "sweep.csv")), comparable(whole));
 }
 
+// --keep contacts,checkpoint keeps both in every finished point (recorded in sweep.json, so that a
+// --restart keeps the same); the summaries are those of a sweep that keeps neither.
+TEST(SweepCli, KeepKeepsContactsAndCheckpointsOfFinishedPoints) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip(sweep_args({"--out", "lean", "--jobs", "2"}), w).exit_code, 0);
+  const auto kept = run_stickslip(sweep_args({"--out", "kept", "--jobs", "2", "--keep", "contacts,checkpoint"}), w);
+  ASSERT_EQ(kept.exit_code, 0) << kept.err;
+  EXPECT_EQ(json::parse(slurp(w / "kept" / "sweep.json")).at("keep"), "contacts,checkpoint");
+  EXPECT_EQ(json::parse(slurp(w / "lean" / "sweep.json")).at("keep"), "none");
+  for (const auto& p : json::parse(slurp(w / "kept" / "sweep.json")).at("points")) {
+    const fs::path point = w / "kept" / p.at("dir").get<std::string>();
+    EXPECT_TRUE(fs::is_regular_file(point / "contacts.csv")) << point;
+    EXPECT_TRUE(fs::is_regular_file(point / "checkpoint.bin")) << point;
+  }
+  EXPECT_EQ(comparable(read_table(w / "kept" / "sweep.csv")), comparable(read_table(w / "lean" / "sweep.csv")));
+  const auto refused = run_stickslip({"sweep", "--restart", "kept", "--keep", "none", "--no-plots"}, w);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("--keep"), std::string::npos) << refused.err;
+  // A restart keeps what sweep.json says: a point run again in "kept" keeps both, in "lean" neither;
+  // a sweep.json without "keep" (made before --keep, when every point kept both) keeps both.
+  auto rerun_first_point = [&](const std::string& sweep) {
+    const json first = json::parse(slurp(w / sweep / "sweep.json")).at("points")[0];
+    const fs::path point = w / sweep / first.at("dir").get<std::string>();
+    fs::remove_all(point);
+    const auto r = run_stickslip({"sweep", "--restart", sweep, "--no-plots", "--quiet"}, w);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::is_regular_file(point / "summary.json")) << point;
+    return std::pair{fs::exists(point / "contacts.csv"), fs::exists(point / "checkpoint.bin")};
+  };
+  EXPECT_EQ(rerun_first_point("kept"), std::pair(true, true));
+  EXPECT_EQ(rerun_first_point("lean"), std::pair(false, false));
+  json old_record = json::parse(slurp(w / "lean" / "sweep.json"));
+  old_record.erase("keep");
+  std::ofstream(w / "lean" / "sweep.json") << old_record.dump(2) << "\n";
+  EXPECT_EQ(rerun_first_point("lean"), std::pair(true, true));
+}
+
 TEST(SweepCli, BadInputsAreRefusedByNameWithNothingWritten) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
       {{"--vary", "law.bogus=1,2"}, "law.bogus"},
@@ -233,6 +274,7 @@ TEST(SweepCli, BadInputsAreRefusedByNameWithNothingWritten) {
       {{"--vary", "law.mu=0.1", "--vary", "law.mu=1"}, "law.mu"},
       {{"--vary", "law.mu=0.1,1", "--set", "law.mu=2"}, "law.mu"},
       {{"--vary", "law.mu=0.1,1", "--jobs", "0"}, "--jobs"},
+      {{"--vary", "law.mu=0.1,1", "--keep", "contact"}, "--keep"},
       {{"--set", "law.mu=2"}, "--vary"},
       {{"--vary", "law.mu=0.1", "--restart", "x"}, "--restart"},
   };

@@ -303,6 +303,90 @@ TEST(BedCliDefects, RestartingAFinishedRunIsRefusedAndLeavesItsSummary) {
   EXPECT_EQ(stickslip::testing::slurp(w / "run" / "summary.json"), before);
 }
 
+// summary.json without what differs between two runs of one scene on one machine: the wall times,
+// the rates per wall second, the command line and the code version.
+nlohmann::json statistics_of(const fs::path& dir) {
+  nlohmann::json j = summary_of(dir);
+  for (const char* k : {"wall_seconds", "command", "code_version"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+    j.erase(k);
+  }
+  for (auto it = j.begin(); it != j.end();)
+    it = it.key().size() > 11 && it.key().substr(it.key().size() - 11) == "_per_second" ? j.erase(it) : std::next(it);
+  return j;
+}
+
+// A CSV without its "# code_version:" and "# command:" lines (the rest of its header included).
+std::string csv_without_provenance(const fs::path& file) {
+  std::istringstream in(stickslip::testing::slurp(file));
+  std::string out, line;
+  while (std::getline(in, line))
+    if (line.rfind("# code_version:", 0) != 0 && line.rfind("# command:", 0) != 0) out += line + '\n';
+  return out;
+}
+
+// --keep chooses the files besides summary.json, profiles.csv and beta_table.csv; every statistic of
+// summary.json (β, ΔE, E_exch, Θ quartiles, regime fractions, profiles) is the same whichever are
+// kept, for both engines (they are computed from the run in memory).
+TEST(BedCliOutputs, KeepChoosesContactsAndCheckpointAndLeavesTheSummaryUnchanged) {
+  const fs::path w = fresh_test_dir();
+  auto bed = [&](const std::string& out, std::vector<std::string> extra) {
+    std::vector<std::string> a{"bed", "--scene", kScene, "--out", out, "--quiet", "--no-plots"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return run_stickslip(a, w);
+  };
+  for (const std::string engine : {"soft", "event"}) {
+    SCOPED_TRACE(engine);
+    const std::vector<std::string> e{"--set", "engine=" + engine};
+    auto with = [&](std::vector<std::string> extra) {
+      extra.insert(extra.end(), e.begin(), e.end());
+      return extra;
+    };
+    ASSERT_EQ(bed(engine + "_all", with({})).exit_code, 0);
+    ASSERT_EQ(bed(engine + "_none", with({"--keep", "none"})).exit_code, 0);
+    ASSERT_EQ(bed(engine + "_contacts", with({"--keep", "contacts"})).exit_code, 0);
+    ASSERT_EQ(bed(engine + "_both", with({"--keep", "checkpoint,contacts"})).exit_code, 0);
+    EXPECT_EQ(files_in(w / (engine + "_all")), kFinished);
+    EXPECT_EQ(files_in(w / (engine + "_both")), kFinished);
+    EXPECT_EQ(files_in(w / (engine + "_none")),
+              (std::set<std::string>{"beta_table.csv", "profiles.csv", "summary.json"}));
+    EXPECT_EQ(files_in(w / (engine + "_contacts")),
+              (std::set<std::string>{"beta_table.csv", "contacts.csv", "profiles.csv", "summary.json"}));
+    const nlohmann::json all = statistics_of(w / (engine + "_all"));
+    EXPECT_GT(all.at("contacts_recorded").get<double>(), 0);  // there are contact statistics to compare
+    EXPECT_TRUE(all.at("theta_Q2_ratio_total").is_number());
+    EXPECT_EQ(statistics_of(w / (engine + "_none")), all);
+    EXPECT_EQ(statistics_of(w / (engine + "_contacts")), all);
+    for (const char* f : {"profiles.csv", "beta_table.csv"})
+      EXPECT_EQ(csv_without_provenance(w / (engine + "_none") / f), csv_without_provenance(w / (engine + "_all") / f))
+          << f;
+    EXPECT_EQ(csv_without_provenance(w / (engine + "_contacts") / "contacts.csv"),
+              csv_without_provenance(w / (engine + "_all") / "contacts.csv"));
+  }
+  for (const char* bad : {"", "contact", "contacts,", ",contacts", "none,contacts"}) {
+    const auto r = bed("bad", {"--keep", bad});
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "--keep")) << r.err;
+    EXPECT_TRUE(contains(r.err, "contacts, checkpoint")) << r.err;  // the allowed values
+    EXPECT_FALSE(fs::exists(w / "bad"));
+  }
+}
+
+// A finished run that kept no checkpoint has nothing to continue from: --restart says so by name.
+TEST(BedCliOutputs, RestartingAFinishedRunThatKeptNoCheckpointSaysSo) {
+  const fs::path w = fresh_test_dir();
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots", "--keep", "contacts"}, w)
+                .exit_code,
+            0);
+  const std::string before = stickslip::testing::slurp(w / "run" / "summary.json");
+  const auto r = run_stickslip({"bed", "--restart", "run", "--quiet", "--no-plots"}, w);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--restart")) << r.err;
+  EXPECT_TRUE(contains(r.err, "kept no checkpoint")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--keep checkpoint")) << r.err;
+  EXPECT_EQ(stickslip::testing::slurp(w / "run" / "summary.json"), before);
+}
+
 // Defect 12: outputs record paths inside the repository relative to it, not the machine's.
 TEST(BedCliDefects, TheRecordedCommandHasNoAbsoluteRepositoryPath) {
   const fs::path w = fresh_test_dir();
