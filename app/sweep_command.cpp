@@ -22,6 +22,7 @@
 #include "app/commands.hpp"
 #include "app/sweep_ranks.hpp"
 #include "common/atomic_file.hpp"
+#include "collision/tables/collision_map.hpp"
 #include "common/plot.hpp"
 
 namespace stickslip::app {
@@ -527,9 +528,12 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
       std::fprintf(stderr, "stickslip sweep: point %s failed: %s\n", points[i].id.c_str(), outcomes[i].error.c_str());
     }
   if (!o.no_plots) make_plots(dir, vary.size());
-  std::fprintf(stderr, "stickslip sweep: wrote %s/sweep.csv (%zu points%s) in %s\n", dir.c_str(), points.size(),
-               failed ? (", " + std::to_string(failed) + " failed").c_str() : "",
-               format_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()).c_str());
+  // Points of one law share its collision map (collision::shared_collision_map): one build per law here.
+  const std::size_t maps = collision::shared_collision_map_builds();
+  std::fprintf(stderr, "stickslip sweep: wrote %s/sweep.csv (%zu points%s) in %s; %zu collision map%s built\n",
+               dir.c_str(), points.size(), failed ? (", " + std::to_string(failed) + " failed").c_str() : "",
+               format_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()).c_str(),
+               maps, maps == 1 ? "" : "s");
   return failed ? 1 : 0;
 }
 

@@ -8,7 +8,8 @@ endfunction()
 stickslip_test(test_contact contact/test_lsd_parameters.cpp contact/test_lsd_law.cpp)
 target_link_libraries(test_contact PRIVATE stickslip_contact)
 stickslip_test(test_collision collision/test_reference.cpp collision/test_table.cpp
-               collision/test_extremes.cpp collision/test_outcome.cpp collision/test_collision_map.cpp)
+               collision/test_extremes.cpp collision/test_outcome.cpp collision/test_collision_map.cpp
+               collision/test_collision_map_cache.cpp)
 target_link_libraries(test_collision PRIVATE stickslip_collision)
 stickslip_test(test_cvode collision/test_cvode.cpp)
 target_link_libraries(test_cvode PRIVATE stickslip_collision)

@@ -32,7 +32,7 @@ collision::CollisionMap make_map(const Scene& s) {
     throw contact::ParameterError("law.damping_input", std::string(contact::to_string(s.law.damping_input)),
                                   "restitution with engine = event (the collision map is made for target e_n)");
   if (!s.event_table.empty()) return collision::CollisionMap::from_csv(s.event_table, s.law);
-  return collision::CollisionMap::build(s.law, map_settings(s, ContactKind::pair), map_settings(s, ContactKind::wall));
+  return collision::shared_collision_map(s.law, map_settings(s, ContactKind::pair), map_settings(s, ContactKind::wall));
 }
 
 }  // namespace

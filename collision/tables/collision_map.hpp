@@ -12,6 +12,7 @@
 // first-touch phase P of the collision within a step (phase_series.hpp): at(kind, γ, P) is the
 // outcome of a contact that starts at that phase, not a mean over phases.
 // Not safe for concurrent evaluation from several threads: copy the map per thread.
+#include <cstddef>
 #include <string>
 
 #include "collision/tables/angle_series.hpp"
@@ -87,5 +88,19 @@ class CollisionMap {
   std::string provenance_;
   double build_cpu_seconds_ = 0.0;
 };
+
+// The collision maps of this process, built once per law and settings (collision_map_cache.cpp): the
+// points of a sweep that share a law share one build (~0.1 s of CPU, most of an event run's start).
+// Keyed by every field of the law, of both integrators and of the grid, compared bit for bit, so a map
+// is reused only where CollisionMap::build would make the same one. Thread-safe (sweep points run on
+// threads; two threads asking for one key wait for one build); each caller gets its own copy, which it
+// may evaluate on its thread. A build that throws is not kept: the next call tries again.
+CollisionMap shared_collision_map(const contact::LsdParameters& law, const IntegratorSettings& pair_integrator,
+                                  const IntegratorSettings& wall_integrator, const MapGrid& grid = {});
+// The builds shared_collision_map has made in this process (for tests and benchmarks).
+std::size_t shared_collision_map_builds();
+// The most maps kept; past it the oldest is dropped (a reference map is ~10 kB, a phase-resolved one
+// at most ~160 kB).
+inline constexpr std::size_t kCollisionMapCacheSize = 64;
 
 }  // namespace stickslip::collision

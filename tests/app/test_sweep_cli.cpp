@@ -265,6 +265,28 @@ TEST(SweepCli, KeepKeepsContactsAndCheckpointsOfFinishedPoints) {
   EXPECT_EQ(rerun_first_point("lean"), std::pair(true, true));
 }
 
+// The points of one law share one collision map: 14 event-engine points that vary the seed and the
+// wall's amplitude (not the law) build it once, on two threads; a second law builds a second.
+TEST(SweepCli, PointsOfOneLawShareOneCollisionMapBuild) {
+  const fs::path w = fresh_test_dir();
+  const std::vector<std::string> base{"sweep", "--scene", kScene, "--no-plots", "--quiet", "--jobs", "2",
+                                      "--set", "engine=event", "--set", "stages.1.duration=0.2"};
+  auto args = [&](const std::string& out, const std::vector<std::string>& vary) {
+    auto a = base;
+    a.insert(a.end(), {"--out", out});
+    a.insert(a.end(), vary.begin(), vary.end());
+    return a;
+  };
+  const auto one = run_stickslip(args("one", {"--vary", "seed=1,2,3,4,5,6,7", "--vary", "amplitude=0.4,0.5"}), w);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(read_table(w / "one" / "sweep.csv").rows.size(), 14u);
+  EXPECT_NE(one.err.find("(14 points) in"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("; 1 collision map built"), std::string::npos) << one.err;
+  const auto two = run_stickslip(args("two", {"--vary", "seed=1,2", "--vary", "law.mu=0.5,1"}), w);
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_NE(two.err.find("; 2 collision maps built"), std::string::npos) << two.err;
+}
+
 TEST(SweepCli, BadInputsAreRefusedByNameWithNothingWritten) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
       {{"--vary", "law.bogus=1,2"}, "law.bogus"},
