@@ -24,6 +24,8 @@ constexpr char kMagic[8] = {'S', 'T', 'S', 'L', 'B', 'E', 'D', '\0'};
 // 3: contact records carry delta_E_tangential; the event engine's cells (x, y, z) and canonical calendar.
 // 4: the event engine's held-back samples (runs per particle and bin).
 constexpr std::uint32_t kFormatVersion = 4;
+constexpr std::size_t kRecordBytes = 330;                // put_record's bytes per contact record
+constexpr std::size_t kEngineStateReserve = std::size_t(4) << 20;  // a reserve, not a limit
 
 void put_clock(Writer& w, const RunClock& c) {
   w.put<std::int32_t>(c.stage);
@@ -48,7 +50,16 @@ void get_clock(Reader& r, RunClock& c) {
 // The run
 
 std::string Bed::serialize() const {
+  // The file is built in one string, reserved for the contact log (most of a sampled run's bytes,
+  // kRecordBytes each) and some room for the engine: growing it and then copying the payload into
+  // the file took as long as writing it out.
   Writer w;
+  w.out.reserve(sizeof kMagic + 64 + log_.records.size() * kRecordBytes + kEngineStateReserve);
+  w.out.append(kMagic, sizeof kMagic);
+  w.put(kFormatVersion);
+  const std::size_t size_at = w.out.size();
+  w.put<std::uint64_t>(0);  // the payload's size, written below
+  const std::size_t payload_at = w.out.size();
   w.put_string(to_json(scene_).dump());
   w.put_string(std::string(engine_->name()));
   put_clock(w, clock_);
@@ -62,16 +73,10 @@ std::string Bed::serialize() const {
   w.put_vector(sampler_.block_samples);
   w.put_vector(sampler_.totals);
 
-  std::string file(kMagic, sizeof kMagic);
-  Writer head;
-  head.put(kFormatVersion);
-  head.put<std::uint64_t>(w.out.size());
-  file += head.out;
-  file += w.out;
-  Writer tail;
-  tail.put(fnv1a(w.out.data(), w.out.size()));
-  file += tail.out;
-  return file;
+  const std::uint64_t payload = w.out.size() - payload_at;
+  std::memcpy(w.out.data() + size_at, &payload, sizeof payload);
+  w.put(fnv1a(w.out.data() + payload_at, payload));
+  return std::move(w.out);
 }
 
 Bed Bed::deserialize(const std::string& bytes) {

@@ -2,6 +2,8 @@
 // The engine-neutral log of a run's collisions: every contact that ended in a sampling stage is
 // counted, the first `capacity` are kept as ContactRecords (pre/post state, n̂, γ, e_n, β, regime,
 // ΔE, E_exch, Θ). Both engines write to it; contacts.csv and the contact statistics read it.
+#include <algorithm>
+#include <cstddef>
 #include <vector>
 
 #include "bulk/sampling/contact_record.hpp"
@@ -18,7 +20,13 @@ struct ContactLog {
     ++ended;
     return static_cast<long>(records.size()) < capacity;
   }
-  void keep(const ContactRecord& r) { records.push_back(r); }
+  void keep(const ContactRecord& r) {
+    // Room for the first kReservedRecords at once: growing by doubling copied the log (~17 MB at the
+    // default 50000) about twice over. Pages not written to are not touched, so a short run costs nothing.
+    if (records.empty()) records.reserve(static_cast<std::size_t>(std::min<long>(capacity, kReservedRecords)));
+    records.push_back(r);
+  }
+  static constexpr long kReservedRecords = 1L << 16;
 
   // Median β of the recorded binary pair contacts (bulk::quantile at 1/2: the mean of the two
   // middle values of an even count); NaN when there are none (no β, not the smooth

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 
 namespace stickslip::bulk {
@@ -96,6 +97,7 @@ const char* contact_csv_header() {
 }
 
 namespace {
+
 // One CSV row built with std::to_chars: the same text as printf's %.9g (general, 9 digits), %.6f
 // and %d, several times faster than fprintf (contacts.csv was most of an event-engine run's time).
 class RowText {
@@ -115,7 +117,7 @@ class RowText {
     p_ += s.size();
   }
   void comma() { text(","); }
-  void write(std::FILE* f) const { std::fwrite(buf_, 1, static_cast<std::size_t>(p_ - buf_), f); }
+  std::string_view view() const { return {buf_, static_cast<std::size_t>(p_ - buf_)}; }
 
  private:
   char* end() { return buf_ + sizeof buf_; }
@@ -126,10 +128,8 @@ class RowText {
   char buf_[4096];  // a row holds 46 fields; %.6f of the largest double is 316 characters
   char* p_ = buf_;
 };
-}  // namespace
 
-void write_contact_row(std::FILE* f, const ContactRecord& r) {
-  RowText row;
+void format_contact_row(RowText& row, const ContactRecord& r) {
   row.integer(r.i);
   row.comma();
   row.integer(r.j);
@@ -149,7 +149,19 @@ void write_contact_row(std::FILE* f, const ContactRecord& r) {
   for (double x : {r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta, r.delta_E_tangential})
     row.comma(), row.general9(x);
   row.text("\n");
-  row.write(f);
+}
+}  // namespace
+
+void write_contact_row(std::FILE* f, const ContactRecord& r) {
+  RowText row;
+  format_contact_row(row, r);
+  std::fwrite(row.view().data(), 1, row.view().size(), f);
+}
+
+void append_contact_row(std::string& out, const ContactRecord& r) {
+  RowText row;
+  format_contact_row(row, r);
+  out.append(row.view());
 }
 
 }  // namespace stickslip::bulk

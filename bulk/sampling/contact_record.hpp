@@ -7,6 +7,7 @@
 // wall), k̂ = direction of the pre-collision slip velocity. For a wall contact the velocities are
 // relative to the wall at the start and at the end respectively (the wall moves).
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "bulk/scene/scene.hpp"
@@ -80,5 +81,6 @@ void set_energies(ContactRecord& rec, const collision::EnergyTerms& e, double sp
 // Column order of contacts.csv and one row of it.
 const char* contact_csv_header();
 void write_contact_row(std::FILE* f, const ContactRecord& r);
+void append_contact_row(std::string& out, const ContactRecord& r);  // the same text, appended to `out`
 
 }  // namespace stickslip::bulk

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <iterator>
 #include <limits>
 #include <sstream>
@@ -343,6 +345,66 @@ TEST(ContactsCsv, RowsAreTheTextOfPrintfFormats) {
     r.delta_E = v(16), r.delta_translational = v(17), r.delta_rotational = v(0), r.exchange = v(1), r.theta = v(2);
     r.delta_E_tangential = v(3);
     EXPECT_EQ(row_of(r), printf_row(r)) << "shift " << shift;
+  }
+}
+
+// The same for a million values: random bit patterns, random magnitudes from 1e-320 to 1e300, and
+// the hard cases of %.9g — 9- and 10-digit decimals and their midpoints (x.xxxxxxxx5), and values
+// that round up across a power of ten (9.999999995e-5 becomes 0.0001, 999999999.5 becomes 1e+09:
+// the style follows the rounded exponent).
+TEST(ContactsCsv, RowsAreTheTextOfPrintfFormatsForMillionsOfValues) {
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
+  gsl_rng_set(rng.get(), 20261224);
+  auto value = [&](int k) -> double {
+    const unsigned long draw = gsl_rng_get(rng.get());
+    switch (k % 6) {
+      case 0: {  // any finite bit pattern
+        double x;
+        std::uint64_t bits = (std::uint64_t(gsl_rng_get(rng.get())) << 32) ^ gsl_rng_get(rng.get());
+        std::memcpy(&x, &bits, sizeof x);
+        return std::isfinite(x) ? x : 1.5;
+      }
+      case 1:  // log-uniform magnitudes
+        return (draw & 1 ? -1 : 1) * std::pow(10.0, -320.0 + 620.0 * gsl_rng_uniform(rng.get()));
+      case 2:  // the magnitudes of a run's velocities and energies
+        return (draw & 1 ? -1 : 1) * std::pow(10.0, -6.0 + 10.0 * gsl_rng_uniform(rng.get()));
+      case 3: {  // a 10-digit decimal ending in 5 (a %.9g midpoint), parsed as a double
+        char text[40];
+        std::snprintf(text, sizeof text, "%c%lu.%09lu5e%d", draw & 1 ? '-' : '+', 1 + draw % 9,
+                      gsl_rng_get(rng.get()) % 1000000000UL, static_cast<int>(draw % 41) - 20);
+        return std::strtod(text, nullptr);
+      }
+      case 4: {  // a 9-digit decimal, and the doubles next to it
+        char text[40];
+        std::snprintf(text, sizeof text, "%lu.%08lue%d", 1 + draw % 9, gsl_rng_get(rng.get()) % 100000000UL,
+                      static_cast<int>(draw % 31) - 15);
+        const double x = std::strtod(text, nullptr);
+        const int step = static_cast<int>(draw % 3) - 1;
+        return step == 0 ? x : std::nextafter(x, step * std::numeric_limits<double>::infinity());
+      }
+      default: {  // just below a power of ten: 9.99999999(4|5|6)e±m and its neighbours
+        const char* tail[] = {"4", "5", "6", "49999999", "50000001"};
+        char text[48];
+        std::snprintf(text, sizeof text, "9.99999999%se%d", tail[draw % 5], static_cast<int>(draw % 21) - 10);
+        return std::nextafter(std::strtod(text, nullptr), (draw >> 8) & 1 ? 0.0 : 10.0);
+      }
+    }
+  };
+  int mismatches = 0;
+  for (int row = 0; row < 25000 && mismatches < 5; ++row) {
+    ContactRecord r;
+    double v[40];
+    for (int k = 0; k < 40; ++k) v[k] = value(k + row);
+    r.t_start = v[0], r.t_end = v[1], r.normal = {v[2], v[3], v[4]};
+    r.pre = {{v[5], v[6], v[7]}, {v[8], v[9], v[10]}, {v[11], v[12], v[13]}, {v[14], v[15], v[16]}};
+    r.post = {{v[17], v[18], v[19]}, {v[20], v[21], v[22]}, {v[23], v[24], v[25]}, {v[26], v[27], v[28]}};
+    r.speed = v[29], r.e_n = v[30], r.beta = v[31];
+    r.delta_E = v[32], r.delta_translational = v[33], r.delta_rotational = v[34], r.exchange = v[35];
+    r.theta = v[36], r.delta_E_tangential = v[37];
+    r.impact_angle_deg = 45.0, r.sliding_fraction = 0.5;
+    const std::string got = row_of(r), want = printf_row(r);
+    if (got != want) ++mismatches;
+    EXPECT_EQ(got, want) << "row " << row;
   }
 }
 
