@@ -132,12 +132,17 @@ void RunDirectory::finish(const RunRecord& run, const RunInfo& info, bool plots,
   const fs::path staged = files::make_staging_directory(dir_);
   try {
     if (checkpoint_of && keep.checkpoint) write_checkpoint(staged.string(), *checkpoint_of);
-    write_outputs(staged.string(), run, info, keep);
+    // beta.png plots the contacts of contacts.csv: with plots it is written and, unless kept,
+    // removed after them, so that the plots are the same whichever files are kept.
+    KeptFiles written = keep;
+    written.contacts = keep.contacts || plots;
+    write_outputs(staged.string(), run, info, written);
     if (plots && !write_plots(staged.string())) {
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(staged))
         if (e.path().extension() == ".png") fs::remove(e.path(), ec);
     }
+    if (!keep.contacts) fs::remove(staged / "contacts.csv");
     files::commit_directory(staged, dir_);
   } catch (...) {
     std::error_code ec;

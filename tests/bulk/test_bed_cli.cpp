@@ -372,6 +372,26 @@ TEST(BedCliOutputs, KeepChoosesContactsAndCheckpointAndLeavesTheSummaryUnchanged
   }
 }
 
+// The plots are the same whichever files are kept: beta.png (the contacts of contacts.csv against
+// beta_table.csv) is made before a contacts.csv that is not kept is dropped.
+TEST(BedCliOutputs, KeepNoneMakesTheSamePlots) {
+  const fs::path w = fresh_test_dir();
+  for (const std::string keep : {"contacts", "none"}) {
+    // The default scene for 1 + 1 units of the event engine: the small scene has too few particles to plot.
+    const auto r = run_stickslip({"bed", "--set", "engine=event", "--set", "stages.0.duration=1", "--set",
+                                  "stages.1.duration=1", "--out", keep, "--quiet", "--keep", keep},
+                                 w);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  if (!fs::exists(w / "contacts" / "temperatures.png")) GTEST_SKIP() << "no python3 with matplotlib: no plots";
+  std::set<std::string> pngs;
+  for (const auto& n : listing(w / "contacts"))
+    if (n.size() > 4 && n.substr(n.size() - 4) == ".png") pngs.insert(n);
+  EXPECT_TRUE(pngs.count("beta.png"));
+  for (const auto& png : pngs) EXPECT_TRUE(fs::is_regular_file(w / "none" / png)) << png;
+  EXPECT_FALSE(fs::exists(w / "none" / "contacts.csv"));
+}
+
 // A finished run that kept no checkpoint has nothing to continue from: --restart says so by name.
 TEST(BedCliOutputs, RestartingAFinishedRunThatKeptNoCheckpointSaysSo) {
   const fs::path w = fresh_test_dir();
