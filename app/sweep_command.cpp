@@ -21,8 +21,8 @@
 #include "app/bed_run.hpp"
 #include "app/commands.hpp"
 #include "app/sweep_ranks.hpp"
-#include "common/atomic_file.hpp"
 #include "collision/tables/collision_map.hpp"
+#include "common/atomic_file.hpp"
 #include "common/plot.hpp"
 
 namespace stickslip::app {
