@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 
 namespace stickslip::bulk {
@@ -157,6 +158,13 @@ void write_contact_row(std::FILE* f, const ContactRecord& r) {
   row.clear();
   csv::append_row(row, columns(), r);
   std::fwrite(row.data(), 1, row.size(), f);
+}
+
+void append_contact_row(std::string& out, const ContactRecord& r) {
+  thread_local csv::Buffer row;
+  row.clear();
+  csv::append_row(row, columns(), r);
+  out.append(row.data(), row.size());
 }
 
 }  // namespace stickslip::bulk
