@@ -5,10 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -195,6 +193,8 @@ class SweepProgress {
  public:
   SweepProgress(std::string who, std::size_t total, bool quiet)
       : who_(std::move(who)), total_(total), quiet_(quiet), tty_(::isatty(2) != 0) {}
+  // A point's progress, from the thread running it; the line (ETA) is redrawn at most once a second.
+
   void started(std::size_t i, const std::string& id) {
     std::lock_guard lock(mutex_);
     running_[i] = {id, 0.0, -1.0};
@@ -205,6 +205,11 @@ class SweepProgress {
     if (r.id.empty()) return;
     if (r.first < 0) r.first = fraction;  // a resumed point starts part-way
     r.fraction = fraction;
+    const double now = seconds();
+    if (now - last_tick_ >= 1.0) {
+      last_tick_ = now;
+      report_locked(now, false);
+    }
   }
   void finished(std::size_t i, const std::string& id, const std::string& outcome, bool ran) {
     std::lock_guard lock(mutex_);
@@ -220,8 +225,13 @@ class SweepProgress {
     std::fprintf(stderr, "%s: %zu/%zu points done: %s %s\n", who_.c_str(), done_, total_, id.c_str(), outcome.c_str());
     std::fflush(stderr);
   }
-  void report(double wall_seconds, bool force_line) {
-    std::lock_guard lock(mutex_);
+  void end() {
+    if (!quiet_ && tty_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  void report_locked(double wall_seconds, bool force_line) {
     if (quiet_ || running_.empty()) return;
     if (!tty_ && !force_line && wall_seconds - last_line_ < 10.0) return;
     last_line_ = wall_seconds;
@@ -239,11 +249,7 @@ class SweepProgress {
                  total_, text.c_str(), format_seconds(eta).c_str(), tty_ ? "" : "\n");
     std::fflush(stderr);
   }
-  void end() {
-    if (!quiet_ && tty_) std::fprintf(stderr, "\r\033[K");
-  }
 
- private:
   struct Running {
     std::string id;
     double fraction = 0, first = -1;  // first: at the first report (-1: none yet)
@@ -252,7 +258,8 @@ class SweepProgress {
   std::string who_;
   std::size_t total_, done_ = 0, kept_ = 0;
   bool quiet_, tty_;
-  double work_done_ = 0, last_line_ = -1e9;
+  double work_done_ = 0, last_line_ = -1e9, last_tick_ = 0;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::map<std::size_t, Running> running_;
 };
 
@@ -485,34 +492,22 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
                  who.c_str(), mine.size(), points.size(), threads, dir.c_str(), dir.c_str());
   SweepProgress progress(who, mine.size(), o.quiet);
   std::vector<Outcome> outcomes(points.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex done_mutex;
-  std::condition_variable done_cv;
-  int running = threads;
-  auto worker = [&] {
-    if (one_omp_thread) omp_set_num_threads(1);
-    for (std::size_t k = next++; k < mine.size(); k = next++) {
-      const std::size_t i = mine[k];
-      try {
-        outcomes[i] = run_point(dir, points[i], provenance, !o.no_plots, keep, i, progress);
-      } catch (const std::exception& e) {
-        outcomes[i] = {json(nullptr), e.what()};
-        progress.finished(i, points[i].id, std::string("FAILED: ") + e.what(), true);
-      }
-    }
-    std::lock_guard l(done_mutex);
-    --running;
-    done_cv.notify_all();
-  };
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  {
-    std::unique_lock l(done_mutex);
-    while (!done_cv.wait_for(l, std::chrono::seconds(1), [&] { return running == 0; }))
-      progress.report(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), false);
+  // The points on `threads` OpenMP threads, each taking the next point when it is free. A point's own
+  // OpenMP regions (the collision map's build) are nested: serial when points run side by side (the
+  // outer region is active) or under several ranks of one machine; with one point at a time on one
+  // rank they use the cores.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    if (one_omp_thread) omp_set_num_threads(1);
+    const std::size_t i = mine[k];
+    try {
+      outcomes[i] = run_point(dir, points[i], provenance, !o.no_plots, keep, i, progress);
+    } catch (const std::exception& e) {
+      outcomes[i] = {json(nullptr), e.what()};
+      progress.finished(i, points[i].id, std::string("FAILED: ") + e.what(), true);
+    }
   }
-  for (auto& t : pool) t.join();
   progress.end();
 
   // Rows gathered on rank 0, which alone writes sweep.csv and the plots.
