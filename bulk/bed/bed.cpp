@@ -150,8 +150,8 @@ bool Bed::run(const std::function<void(const Bed&)>& on_checkpoint,
     if (g.check_every <= 1 || clock_.step_in_stage % g.check_every == 0 || clock_.step_in_stage >= g.quanta ||
         checkpoint_due || stop_due)
       check_state();
-    if (stage.sample && clock_.step_in_stage % every == 0 && sampler_.samples < planned_samples_total)
-      engine_->sample(sampler_, clock_, wall_z(), scene_.velocity_unit(), scene_.law.diameter);
+    if (stage.sample && clock_.step_in_stage % every == 0 && sampler_.samples() < planned_samples_total)
+      engine_->sample(sampler_, clock_, wall_z());
     if (checkpoint_due) {
       clock_.next_checkpoint += scene_.checkpoint_interval;
       if (on_checkpoint) on_checkpoint(*this);

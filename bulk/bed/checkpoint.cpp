@@ -56,11 +56,12 @@ std::string Bed::serialize() const {
   w.put<std::uint64_t>(log_.records.size());
   for (const auto& rec : log_.records) put_record(w, rec);
   w.put(log_.ended);
-  w.put(sampler_.samples);
-  w.put(sampler_.samples_per_block);
-  w.put_vector(sampler_.acc);
-  w.put_vector(sampler_.block_samples);
-  w.put_vector(sampler_.totals);
+  const Sampler::State& samples = sampler_.state();
+  w.put(samples.samples);
+  w.put(samples.samples_per_block);
+  w.put_vector(samples.acc);
+  w.put_vector(samples.block_samples);
+  w.put_vector(samples.totals);
 
   std::string file(kMagic, sizeof kMagic);
   Writer head;
@@ -104,15 +105,15 @@ Bed Bed::deserialize(const std::string& bytes) {
   b.log_.records.resize(n_records);
   for (auto& rec : b.log_.records) get_record(r, rec);
   r.get(b.log_.ended);
-  b.sampler_.init(b.scene_, b.planned_samples());
-  r.get(b.sampler_.samples);
-  r.get(b.sampler_.samples_per_block);
-  r.get_vector(b.sampler_.acc);
-  r.get_vector(b.sampler_.block_samples);
-  r.get_vector(b.sampler_.totals);
+  Sampler::State samples;
+  r.get(samples.samples);
+  r.get(samples.samples_per_block);
+  r.get_vector(samples.acc);
+  r.get_vector(samples.block_samples);
+  r.get_vector(samples.totals);
   if (r.pos != r.end) throw std::runtime_error("checkpoint has trailing data (corrupt)");
-  if (b.sampler_.acc.size() != static_cast<std::size_t>(b.sampler_.blocks) * b.sampler_.bins * kBinFields)
-    throw std::runtime_error("checkpoint is inconsistent with its scene");
+  b.sampler_.init(b.scene_, b.planned_samples());
+  if (!b.sampler_.restore(std::move(samples))) throw std::runtime_error("checkpoint is inconsistent with its scene");
   return b;
 }
 

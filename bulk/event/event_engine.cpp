@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -50,8 +51,9 @@ EventEngine::EventEngine(const Scene& scene, const Particles* initial)
   layers_ = cells.layers;
   stride_ = layers_ + 2;
   layer_height_ = scene_.law.diameter;
-  inv_u0_ = 1.0 / scene_.velocity_unit();  // as Sampler::add takes them
-  spin_scale_ = 0.5 * scene_.law.diameter / scene_.velocity_unit();
+  const SampleUnits units = sample_units(scene_);  // as the Sampler takes them
+  inv_u0_ = units.inv_u0;
+  spin_scale_ = units.spin_scale;
   if (initial) start(*initial);
 }
 
@@ -499,6 +501,11 @@ void EventEngine::add_run(int i, double* a, double* tot) const {
                      spin_scale_ * spins()[i]);
 }
 
+void EventEngine::add_run(int i, Sampler& s) const {
+  s.add_run(run_block_, run_bin_[i], run_count_[i], inv_u0_ * flight_[i].v.x, inv_u0_ * flight_[i].v.y, run_vz_[i],
+            run_vz2_[i], spin_scale_ * spins()[i]);
+}
+
 void EventEngine::end_run(int i) {
   if (run_count_[i] == 0) return;
   add_run(i, spill_.data(), spill_totals_);
@@ -508,28 +515,27 @@ void EventEngine::end_run(int i) {
 
 void EventEngine::add_pending(Sampler& s) const {
   if (run_block_ < 0) return;
-  double* a = s.at(run_block_, 0);
-  double* tot = &s.totals[static_cast<std::size_t>(run_block_) * 3];
-  for (std::size_t k = 0; k < spill_.size(); ++k) a[k] += spill_[k];
-  for (int k = 0; k < 3; ++k) tot[k] += spill_totals_[k];
+  s.add_sums(run_block_, spill_, spill_totals_);
   for (int i = 0; i < n_; ++i)
-    if (run_count_[i] > 0) add_run(i, a, tot);
+    if (run_count_[i] > 0) add_run(i, s);
 }
 
-void EventEngine::sample(Sampler& s, const RunClock& clock, double z_wall, double /*u0: inv_u0_*/,
-                         double /*diameter: spin_scale_*/) {
-  const int block = static_cast<int>(std::min<long>(s.samples / s.samples_per_block, s.blocks - 1));
+void EventEngine::sample(Sampler& s, const RunClock& clock, double z_wall) {
+  // The runs' v and Ω are in this engine's units: they must be the sampler's (both sample_units of the scene).
+  if (s.units() != SampleUnits{inv_u0_, spin_scale_})
+    throw std::logic_error("EventEngine::sample: the sampler's units are not those of the engine's scene");
+  const int block = s.begin_sample();
   if (block != run_block_) {  // a new block: what is held back belongs to the last one
     add_pending(s);
     std::fill(run_count_.begin(), run_count_.end(), 0);
     std::fill(run_vz_.begin(), run_vz_.end(), 0.0);
     std::fill(run_vz2_.begin(), run_vz2_.end(), 0.0);
-    spill_.assign(static_cast<std::size_t>(s.bins) * kBinFields, 0.0);
+    spill_.assign(static_cast<std::size_t>(s.bins()) * kBinFields, 0.0);
     spill_totals_[0] = spill_totals_[1] = spill_totals_[2] = 0.0;
     run_block_ = block;
   }
-  const double t = clock.time, g = scene_.gravity, width = s.bin_width;
-  const int last = s.bins - 1;
+  const double t = clock.time, g = scene_.gravity, width = s.bin_width();
+  const int last = s.bins() - 1;
   for (int i = 0; i < n_; ++i) {
     const Flight& f = flight_[i];
     const double tau = t - f.t;
@@ -545,8 +551,7 @@ void EventEngine::sample(Sampler& s, const RunClock& clock, double z_wall, doubl
     run_vz_[i] += vz;
     run_vz2_[i] += vz * vz;
   }
-  ++s.block_samples[block];
-  ++s.samples;
+  s.end_sample();
 }
 
 double EventEngine::total_energy(const RunClock& clock) const {

@@ -44,7 +44,7 @@ class EventEngine final : public Engine {
   void advance(long quanta, RunClock& clock, ContactLog& log, bool sampling) override;
   void end_stage() override {}
   const Particles& particles(const RunClock& clock) const override;
-  void sample(Sampler& sampler, const RunClock& clock, double z_wall, double u0, double diameter) override;
+  void sample(Sampler& sampler, const RunClock& clock, double z_wall) override;
   void add_pending(Sampler& sampler) const override;
   double total_energy(const RunClock& clock) const override;
   collision::IntegratorSettings map_integrator(contact::ContactKind kind) const override;
@@ -88,6 +88,7 @@ class EventEngine final : public Engine {
   bool collapse_guard(int i, double now, double window) const;
   // Adds particle i's held-back run of samples to the bin sums `a` (bins × kBinFields) and totals `tot`.
   void add_run(int i, double* a, double* tot) const;
+  void add_run(int i, Sampler& s) const;  // ... to the Sampler's block run_block_
   void end_run(int i);  // before i's velocity or spin changes: its run goes to the spill
   void record(int i, int j, const Vec3& normal, const collision::BodyState& pre, const collision::BodyState& post,
               contact::ContactKind kind, collision::Regime regime, bool binary, double now, ContactLog& log) const;
@@ -155,7 +156,7 @@ class EventEngine final : public Engine {
   std::vector<double> spill_;         // [bin][field] of the block run_block_
   double spill_totals_[3] = {0, 0, 0};
   int run_block_ = -1;                // the sampling block of the runs and spill (−1: none)
-  double inv_u0_ = 0.0, spin_scale_ = 0.0;
+  double inv_u0_ = 0.0, spin_scale_ = 0.0;  // sample_units(scene_), as the Sampler's
 
   mutable Particles synchronized_;  // the state at the clock's time, for samples and outputs
   // synchronized_ holds the state of `synchronized_version_` at `synchronized_time_` (a chunk asks

@@ -479,8 +479,7 @@ LammpsRun analyse_lammps(const LammpsDeck& deck) {
         v[f.id[r] - 1] = f.v[r];
         w[f.id[r] - 1] = f.omega[r];
       }
-      if (run.sampler.samples < planned)
-        run.sampler.add(x, v, w, wall.z(f.step), run.scene.velocity_unit(), run.scene.law.diameter);
+      if (run.sampler.samples() < planned) run.sampler.add(x, v, w, wall.z(f.step));
       ++run.snapshots;
     }
     if (run.snapshots != planned)

@@ -4,9 +4,9 @@
 
 namespace stickslip::bulk {
 
-void Engine::sample(Sampler& sampler, const RunClock& clock, double z_wall, double u0, double diameter) {
+void Engine::sample(Sampler& sampler, const RunClock& clock, double z_wall) {
   const Particles& p = particles(clock);
-  sampler.add(p.position, p.velocity, p.spin, z_wall, u0, diameter);
+  sampler.add(p.position, p.velocity, p.spin, z_wall);
 }
 
 collision::IntegratorSettings verlet_at_scene_dt(const Scene& scene, double steps_per_tc, contact::ContactKind kind) {

@@ -19,7 +19,7 @@
 
 namespace stickslip::bulk {
 
-struct Sampler;  // bulk/sampling/sampler.hpp
+class Sampler;  // bulk/sampling/sampler.hpp
 
 // The dynamics has blown up (a non-finite state, unbounded energy, an impossible overlap): the
 // message names the time, the particle and the likely cause. The run stops; nothing of the
@@ -71,9 +71,10 @@ class Engine {
   // The state at clock.time.
   virtual const Particles& particles(const RunClock& clock) const = 0;
   // Adds the state at clock.time to `sampler` as one sample (z from the wall at z_wall, velocities
-  // in u0, Ω = dω/(2u0)): by default Sampler::add of particles(clock). An engine may hold back part
-  // of the sums (add_pending) as long as what it holds is part of its checkpointed state.
-  virtual void sample(Sampler& sampler, const RunClock& clock, double z_wall, double u0, double diameter);
+  // in the sampler's units, those of the scene): by default Sampler::add of particles(clock). An
+  // engine may hold back part of the sums (add_pending) as long as what it holds is part of its
+  // checkpointed state.
+  virtual void sample(Sampler& sampler, const RunClock& clock, double z_wall);
   // Adds to `sampler` what sample() has held back; nothing by default.
   virtual void add_pending(Sampler& /*sampler*/) const {}
   // Kinetic + rotational + gravitational (+ elastic, for soft contacts) energy at clock.time.

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <utility>
 
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_statistics_double.h>
@@ -13,30 +15,69 @@ namespace stickslip::bulk {
 
 int profile_bins(const Scene& s) { return static_cast<int>(std::ceil((s.top_wall_height - s.wall_min()) / s.bin_width)) + 1; }
 
+SampleUnits sample_units(const Scene& s) {
+  const double u0 = s.velocity_unit();
+  return {1.0 / u0, 0.5 * s.law.diameter / u0};  // Ω = dω/(2U_0)
+}
+
 void Sampler::init(const Scene& s, long planned_samples) {
-  bin_width = s.bin_width;
-  bins = profile_bins(s);
-  blocks = s.blocks;
-  samples_per_block = std::max(1L, planned_samples / blocks);
-  samples = 0;
-  acc.assign(static_cast<std::size_t>(blocks) * bins * kBinFields, 0.0);
-  block_samples.assign(blocks, 0);
-  totals.assign(static_cast<std::size_t>(blocks) * 3, 0.0);
+  bin_width_ = s.bin_width;
+  bins_ = profile_bins(s);
+  blocks_ = s.blocks;
+  units_ = sample_units(s);
+  open_block_ = -1;
+  state_.samples_per_block = std::max(1L, planned_samples / blocks_);
+  state_.samples = 0;
+  state_.acc.assign(static_cast<std::size_t>(blocks_) * bins_ * kBinFields, 0.0);
+  state_.block_samples.assign(blocks_, 0);
+  state_.totals.assign(static_cast<std::size_t>(blocks_) * 3, 0.0);
+}
+
+bool Sampler::restore(State s) {
+  if (s.acc.size() != static_cast<std::size_t>(blocks_) * bins_ * kBinFields ||
+      s.block_samples.size() != static_cast<std::size_t>(blocks_) ||
+      s.totals.size() != static_cast<std::size_t>(blocks_) * 3 || s.samples < 0 || s.samples_per_block < 1)
+    return false;
+  state_ = std::move(s);
+  open_block_ = -1;
+  return true;
+}
+
+int Sampler::begin_sample() {
+  if (open_block_ >= 0) throw std::logic_error("Sampler::begin_sample: the previous sample was not ended");
+  open_block_ = static_cast<int>(std::min<long>(state_.samples / state_.samples_per_block, blocks_ - 1));
+  return open_block_;
+}
+
+void Sampler::end_sample() {
+  if (open_block_ < 0) throw std::logic_error("Sampler::end_sample without begin_sample");
+  ++state_.block_samples[open_block_];
+  ++state_.samples;
+  open_block_ = -1;
+}
+
+void Sampler::add_sums(int block, const std::vector<double>& bin_sums, const double totals[3]) {
+  if (bin_sums.size() != static_cast<std::size_t>(bins_) * kBinFields || block < 0 || block >= blocks_)
+    throw std::invalid_argument("Sampler::add_sums: the sums do not fit the sampler's bins and blocks");
+  double* a = at_mutable(block, 0);
+  double* tot = &state_.totals[static_cast<std::size_t>(block) * 3];
+  for (std::size_t k = 0; k < bin_sums.size(); ++k) a[k] += bin_sums[k];
+  for (int k = 0; k < 3; ++k) tot[k] += totals[k];
 }
 
 void Sampler::add(const std::vector<Vec3>& position, const std::vector<Vec3>& velocity,
-                  const std::vector<Vec3>& omega, double z_wall, double u0, double diameter) {
-  const int block = static_cast<int>(std::min<long>(samples / samples_per_block, blocks - 1));
-  const double inv_u0 = 1.0 / u0, spin_scale = 0.5 * diameter / u0;  // Ω = dω/(2U_0)
-  double* tot = &totals[static_cast<std::size_t>(block) * 3];
-  double* const block_acc = at(block, 0);
+                  const std::vector<Vec3>& omega, double z_wall) {
+  const int block = begin_sample();
+  const double inv_u0 = units_.inv_u0, spin_scale = units_.spin_scale;
+  double* tot = &state_.totals[static_cast<std::size_t>(block) * 3];
+  double* const block_acc = at_mutable(block, 0);
   // The totals in registers (the same sums in the same order as accumulating into tot).
   double tot_n = tot[0], tot_t = tot[1], tot_r = tot[2];
   const std::size_t n = position.size();
   for (std::size_t p = 0; p < n; ++p) {
     const double z = position[p].z - z_wall;
     // Truncation, not floor: they differ only for −1 < z/w < 0, which the clamp takes to bin 0 either way.
-    const int bin = std::clamp(static_cast<int>(z / bin_width), 0, bins - 1);
+    const int bin = std::clamp(static_cast<int>(z / bin_width_), 0, bins_ - 1);
     const Vec3 v = inv_u0 * velocity[p];
     const Vec3 w = spin_scale * omega[p];
     add_samples_to_bin(block_acc + static_cast<std::size_t>(bin) * kBinFields, tot_n, tot_t, tot_r, 1.0, v.x, v.y, v.z,
@@ -45,8 +86,7 @@ void Sampler::add(const std::vector<Vec3>& position, const std::vector<Vec3>& ve
   tot[0] = tot_n;
   tot[1] = tot_t;
   tot[2] = tot_r;
-  ++block_samples[block];
-  ++samples;
+  end_sample();
 }
 
 namespace {
@@ -77,19 +117,19 @@ ProfileRow row_from(const double* a, double z, double samples, const Scene& scen
 }
 
 std::vector<ProfileRow> profile_of(const Sampler& s, const Scene& scene, int block /* −1: all */) {
-  std::vector<ProfileRow> rows(s.bins);
+  std::vector<ProfileRow> rows(s.bins());
   std::vector<double> sum(kBinFields);
   double samples = 0;
-  for (int b = 0; b < s.blocks; ++b)
-    if (block < 0 || b == block) samples += static_cast<double>(s.block_samples[b]);
-  for (int k = 0; k < s.bins; ++k) {
+  for (int b = 0; b < s.blocks(); ++b)
+    if (block < 0 || b == block) samples += static_cast<double>(s.block_samples()[b]);
+  for (int k = 0; k < s.bins(); ++k) {
     std::fill(sum.begin(), sum.end(), 0.0);
-    for (int b = 0; b < s.blocks; ++b) {
+    for (int b = 0; b < s.blocks(); ++b) {
       if (block >= 0 && b != block) continue;
       const double* a = s.at(b, k);
       for (int f = 0; f < kBinFields; ++f) sum[f] += a[f];
     }
-    rows[k] = row_from(sum.data(), (k + 0.5) * s.bin_width  /* bin centre above the wall */, samples, scene);
+    rows[k] = row_from(sum.data(), (k + 0.5) * s.bin_width()  /* bin centre above the wall */, samples, scene);
   }
   return rows;
 }
@@ -193,12 +233,12 @@ std::vector<ProfileRow> profile_errors(const std::vector<std::vector<ProfileRow>
 
 BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interval, double median_beta) {
   BedStatistics st;
-  st.samples = s.samples;
-  st.sampled_time = static_cast<double>(s.samples) * sample_interval;
+  st.samples = s.samples();
+  st.sampled_time = static_cast<double>(s.samples()) * sample_interval;
   st.profile = profile_of(s, scene, -1);
   st.profile_stderr.assign(st.profile.size(), ProfileRow{});
   for (std::size_t k = 0; k < st.profile.size(); ++k) st.profile_stderr[k].z = st.profile[k].z;
-  if (s.samples == 0) {  // nothing measured: every statistic undefined (null in summary.json)
+  if (s.samples() == 0) {  // nothing measured: every statistic undefined (null in summary.json)
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (double* v : {&st.bed_height, &st.KE_T, &st.KE_T_stderr, &st.KE_R, &st.KE_R_stderr, &st.K, &st.K_stderr,
                       &st.K_number_weighted, &st.K_number_weighted_stderr, &st.T_o_fit, &st.T_o_fit_stderr,
@@ -218,32 +258,32 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
     for (const auto& r : st.profile) {
       cum += r.count;
       if (cum >= 0.99 * total) {
-        st.bed_height = r.z + 0.5 * s.bin_width;
+        st.bed_height = r.z + 0.5 * s.bin_width();
         break;
       }
     }
   }
-  const auto all = height_average(st.profile, st.bed_height, 0.5 * scene.law.diameter, s.bin_width);
+  const auto all = height_average(st.profile, st.bed_height, 0.5 * scene.law.diameter, s.bin_width());
   st.KE_T = all.ke_t;
   st.KE_R = all.ke_r;
   st.K = all.ke_r > 0 ? all.ke_t / all.ke_r : std::nan("");
   double tot_n = 0, tot_t = 0, tot_r = 0;
-  for (int b = 0; b < s.blocks; ++b) {
-    tot_n += s.totals[b * 3];
-    tot_t += s.totals[b * 3 + 1];
-    tot_r += s.totals[b * 3 + 2];
+  for (int b = 0; b < s.blocks(); ++b) {
+    tot_n += s.totals()[b * 3];
+    tot_t += s.totals()[b * 3 + 1];
+    tot_r += s.totals()[b * 3 + 2];
   }
   st.K_number_weighted = tot_r > 0 ? tot_t / tot_r : std::nan("");
 
   // T_o fit range on the whole-run profile.
   int peak = 0;
-  for (int k = 0; k < s.bins; ++k)
+  for (int k = 0; k < s.bins(); ++k)
     if (st.profile[k].volume_fraction > st.profile[peak].volume_fraction) peak = k;
   const double phi_max = st.profile[peak].volume_fraction;
   int lo = peak;
-  while (lo < s.bins - 1 && st.profile[lo].volume_fraction >= scene.fit_min_fraction * phi_max) ++lo;
+  while (lo < s.bins() - 1 && st.profile[lo].volume_fraction >= scene.fit_min_fraction * phi_max) ++lo;
   int hi = lo;
-  while (hi + 1 < s.bins && st.profile[hi + 1].count >= static_cast<double>(scene.fit_min_count)) ++hi;
+  while (hi + 1 < s.bins() && st.profile[hi + 1].count >= static_cast<double>(scene.fit_min_count)) ++hi;
   st.fit_z_min = st.profile[lo].z;
   st.fit_z_max = st.profile[hi].z;
   const double g = scene.gravity;
@@ -266,15 +306,15 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
   // Per-block values for the standard errors.
   std::vector<double> ket, ker, k, kn, to;
   std::vector<std::vector<ProfileRow>> block_rows;
-  for (int b = 0; b < s.blocks; ++b) {
-    if (s.block_samples[b] == 0) continue;
+  for (int b = 0; b < s.blocks(); ++b) {
+    if (s.block_samples()[b] == 0) continue;
     const auto rows = profile_of(s, scene, b);
     block_rows.push_back(rows);
-    const auto h = height_average(rows, st.bed_height, 0.5 * scene.law.diameter, s.bin_width);
+    const auto h = height_average(rows, st.bed_height, 0.5 * scene.law.diameter, s.bin_width());
     ket.push_back(h.ke_t);
     ker.push_back(h.ke_r);
     if (h.ke_r > 0) k.push_back(h.ke_t / h.ke_r);
-    if (s.totals[b * 3 + 2] > 0) kn.push_back(s.totals[b * 3 + 1] / s.totals[b * 3 + 2]);
+    if (s.totals()[b * 3 + 2] > 0) kn.push_back(s.totals()[b * 3 + 1] / s.totals()[b * 3 + 2]);
     const double sl = log_slope(rows, lo, hi).slope;
     if (sl < 0) to.push_back(-g / sl);
   }

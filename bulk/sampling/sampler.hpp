@@ -40,24 +40,79 @@ inline void add_samples_to_bin(double* a, double& tot_n, double& tot_t, double& 
   tot_r += count * (contact::kInertiaFactor * norm2(w));
 }
 
-struct Sampler {
-  int bins = 0;
-  int blocks = 0;
-  double bin_width = 0.0;
-  long samples_per_block = 1;
-  long samples = 0;
-  std::vector<double> acc;  // [block][bin][field]
-  std::vector<long> block_samples;
-  std::vector<double> totals;  // [block][3]: particle-samples, Σ|v|², Σ Î|Ω|² (number-weighted K)
+// The units of a sample (bulk/README.md "Outputs"): v/U_0 and Ω = dω/(2U_0), U_0 the scene's
+// velocity unit. The one place they are computed: the Sampler and the event engine's held-back
+// runs of samples both take them from here.
+struct SampleUnits {
+  double inv_u0 = 0.0;      // 1/U_0
+  double spin_scale = 0.0;  // d/(2U_0)
+  bool operator==(const SampleUnits&) const = default;
+};
+SampleUnits sample_units(const Scene& s);
 
+// The profile sums of a run, per sampling block: planned samples / blocks samples to a block (the
+// remainder to the last). A sample is either one configuration (add) or built by its caller
+// (begin_sample … end_sample), whose particles may arrive as runs of several samples of one
+// particle in one bin, and later than the sample itself (the event engine holds such runs back
+// until the particle changes bin or collides, or the block ends: Engine::add_pending).
+class Sampler {
+ public:
   void init(const Scene& s, long planned_samples);
-  // One configuration: z measured from the wall at z_wall; v, ω in simulation units.
+  // One configuration: z measured from the wall at z_wall; v, ω in simulation units (the sample
+  // units of the scene of init).
   void add(const std::vector<Vec3>& position, const std::vector<Vec3>& velocity, const std::vector<Vec3>& omega,
-           double z_wall, double u0, double diameter);
-  double* at(int block, int bin) { return &acc[(static_cast<std::size_t>(block) * bins + bin) * kBinFields]; }
-  const double* at(int block, int bin) const {
-    return &acc[(static_cast<std::size_t>(block) * bins + bin) * kBinFields];
+           double z_wall);
+
+  // A sample built by the caller: begin_sample returns the block it belongs to, end_sample counts
+  // it. Its particles (and those of earlier samples of the same block held back by the caller) are
+  // added to that block with add_run or add_sums, before or after end_sample.
+  int begin_sample();
+  void end_sample();
+  // `count` samples of one particle in bin `bin` of block `block` (add_samples_to_bin).
+  void add_run(int block, int bin, double count, double vx, double vy, double sum_vz, double sum_vz2, const Vec3& w) {
+    double* tot = &state_.totals[static_cast<std::size_t>(block) * 3];
+    add_samples_to_bin(at_mutable(block, bin), tot[0], tot[1], tot[2], count, vx, vy, sum_vz, sum_vz2, w);
   }
+  // Sums gathered elsewhere in this layout: bin_sums [bin][field] (bins() × kBinFields) and
+  // totals[3], added to block `block`.
+  void add_sums(int block, const std::vector<double>& bin_sums, const double totals[3]);
+
+  int bins() const { return bins_; }
+  int blocks() const { return blocks_; }
+  double bin_width() const { return bin_width_; }
+  const SampleUnits& units() const { return units_; }
+  long samples() const { return state_.samples; }
+  const std::vector<long>& block_samples() const { return state_.block_samples; }
+  const std::vector<double>& sums() const { return state_.acc; }      // [block][bin][field]
+  const std::vector<double>& totals() const { return state_.totals; }  // [block][3]
+  const double* at(int block, int bin) const {
+    return &state_.acc[(static_cast<std::size_t>(block) * bins_ + bin) * kBinFields];
+  }
+
+  // What a checkpoint holds (the rest follows from the scene of init).
+  struct State {
+    long samples = 0;
+    long samples_per_block = 1;
+    std::vector<double> acc;  // [block][bin][field]
+    std::vector<long> block_samples;
+    std::vector<double> totals;  // [block][3]: particle-samples, Σ|v|², Σ Î|Ω|² (number-weighted K)
+  };
+  const State& state() const { return state_; }
+  // Into a sampler init'ed with the run's scene; false (and nothing changed) if `s` does not fit
+  // its blocks and bins.
+  bool restore(State s);
+
+ private:
+  double* at_mutable(int block, int bin) {
+    return &state_.acc[(static_cast<std::size_t>(block) * bins_ + bin) * kBinFields];
+  }
+
+  int bins_ = 0;
+  int blocks_ = 0;
+  double bin_width_ = 0.0;
+  SampleUnits units_;
+  State state_;
+  int open_block_ = -1;  // the block of the sample between begin_sample and end_sample
 };
 
 struct ProfileRow {

@@ -204,14 +204,14 @@ TEST(BedRun, ARecordTakenMidRunKeepsItsSamples) {
   Bed bed(s);
   EXPECT_FALSE(bed.run({}, {}, 0.5));
   const RunRecord early = record_of(bed);
-  const long samples = early.sampler.samples;
-  const std::vector<double> acc = early.sampler.acc;
+  const long samples = early.sampler.samples();
+  const std::vector<double> acc = early.sampler.sums();
   ASSERT_GT(samples, 0);
   EXPECT_TRUE(bed.run({}, {}));
   const RunRecord late = record_of(bed);
-  EXPECT_GT(late.sampler.samples, samples);
-  EXPECT_EQ(early.sampler.samples, samples);
-  EXPECT_EQ(early.sampler.acc, acc);
+  EXPECT_GT(late.sampler.samples(), samples);
+  EXPECT_EQ(early.sampler.samples(), samples);
+  EXPECT_EQ(early.sampler.sums(), acc);
 }
 
 TEST(BedRun, CorruptCheckpointIsRefused) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include "bulk/bed/bed.hpp"
 #include "bulk/bed/engines.hpp"
@@ -184,24 +185,31 @@ TEST(EventEngine, HeldBackSamplesEqualThePlainSamplerToRoundOff) {
   for (long k = 0; k < planned; ++k) {
     engine.advance(1, clock, log, true);
     const double z_wall = s.wall_position(clock.time);
-    engine.sample(held, clock, z_wall, s.velocity_unit(), s.law.diameter);
-    engine.Engine::sample(plain, clock, z_wall, s.velocity_unit(), s.law.diameter);  // Sampler::add
+    engine.sample(held, clock, z_wall);
+    engine.Engine::sample(plain, clock, z_wall);  // Sampler::add
   }
   ASSERT_GT(engine.collisions(), 100);
-  EXPECT_EQ(held.samples, plain.samples);
-  EXPECT_EQ(held.block_samples, plain.block_samples);
+  EXPECT_EQ(held.samples(), plain.samples());
+  EXPECT_EQ(held.block_samples(), plain.block_samples());
   Sampler before = held;
   engine.add_pending(held);
-  EXPECT_NE(before.acc, held.acc);  // something was held back
-  ASSERT_EQ(held.acc.size(), plain.acc.size());
+  EXPECT_NE(before.sums(), held.sums());  // something was held back
+  ASSERT_EQ(held.sums().size(), plain.sums().size());
   double largest = 0;
-  for (double a : plain.acc) largest = std::max(largest, std::abs(a));
-  for (std::size_t k = 0; k < plain.acc.size(); ++k)
-    ASSERT_NEAR(held.acc[k], plain.acc[k], 1e-13 * largest) << "field " << k % kBinFields << " of entry " << k;
-  for (std::size_t k = 0; k < plain.totals.size(); ++k)
-    EXPECT_NEAR(held.totals[k], plain.totals[k], 1e-13 * std::abs(plain.totals[k])) << k;
+  for (double a : plain.sums()) largest = std::max(largest, std::abs(a));
+  for (std::size_t k = 0; k < plain.sums().size(); ++k)
+    ASSERT_NEAR(held.sums()[k], plain.sums()[k], 1e-13 * largest) << "field " << k % kBinFields << " of entry " << k;
+  for (std::size_t k = 0; k < plain.totals().size(); ++k)
+    EXPECT_NEAR(held.totals()[k], plain.totals()[k], 1e-13 * std::abs(plain.totals()[k])) << k;
   // Counts are sums of small integers: exact.
-  for (std::size_t k = 0; k < plain.acc.size(); k += kBinFields) EXPECT_EQ(held.acc[k], plain.acc[k]);
+  for (std::size_t k = 0; k < plain.sums().size(); k += kBinFields) EXPECT_EQ(held.sums()[k], plain.sums()[k]);
+  // The held-back runs are in the engine's units: a sampler of a scene of another velocity unit is refused.
+  Scene other = s;
+  other.amplitude = 2.0 * s.amplitude;
+  Sampler foreign;
+  foreign.init(other, planned);
+  EXPECT_THROW(engine.sample(foreign, clock, s.wall_position(clock.time)), std::logic_error);
+  EXPECT_EQ(foreign.samples(), 0);
 }
 
 TEST(EventEngine, CorruptCheckpointIsRefused) {

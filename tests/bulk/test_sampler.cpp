@@ -4,7 +4,9 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <memory>
 #include <vector>
 
@@ -36,7 +38,7 @@ Draw synthetic_bed(unsigned long seed, double T_o, double sigma_v, int n, int sa
               gsl_ran_gaussian(rng.get(), sigma_v)};
       w[i] = {gsl_ran_gaussian(rng.get(), 1.0), 0.0, 0.0};
     }
-    sampler.add(x, v, w, z_wall, s.velocity_unit(), 1.0);
+    sampler.add(x, v, w, z_wall);
   }
   const BedStatistics st = analyse(sampler, s, s.sample_interval, 0.5);
   return {st.T_o_fit, st.T_o_fit_counting_stderr, st.profile[0].T[2], st.profile[0].count};
@@ -73,6 +75,67 @@ TEST(Sampler, QuantilesInterpolateBetweenOrderStatistics) {
   EXPECT_TRUE(std::isnan(quantile(none, 0.5)));
 }
 
+// A sample built by parts (begin_sample, one run of count 1 per particle, end_sample) is the
+// sample add takes of the same configuration, bit for bit, in the block add puts it in; a sums
+// array added with add_sums adds field by field; a checkpoint state that does not fit the scene's
+// blocks and bins is refused, and a sample is not ended twice.
+TEST(Sampler, ASampleBuiltByPartsEqualsAddAndStateThatDoesNotFitIsRefused) {
+  Scene s = default_scene();
+  s.blocks = 3;
+  const long planned = 7;  // 2 per block, the last block takes the rest
+  Sampler whole, parts;
+  whole.init(s, planned);
+  parts.init(s, planned);
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), 3);
+  const int n = 50;
+  const double z_wall = 0.2;
+  std::vector<Vec3> x(n), v(n), w(n);
+  std::vector<int> blocks;
+  for (long k = 0; k < planned; ++k) {
+    for (int i = 0; i < n; ++i) {
+      x[i] = {0.0, 0.0, z_wall + 10.0 * gsl_rng_uniform(rng.get())};
+      v[i] = {gsl_ran_gaussian(rng.get(), 1.0), gsl_ran_gaussian(rng.get(), 1.0), gsl_ran_gaussian(rng.get(), 1.0)};
+      w[i] = {gsl_ran_gaussian(rng.get(), 1.0), gsl_ran_gaussian(rng.get(), 1.0), 0.0};
+    }
+    whole.add(x, v, w, z_wall);
+    const int block = parts.begin_sample();
+    blocks.push_back(block);
+    const SampleUnits u = parts.units();
+    for (int i = 0; i < n; ++i) {
+      const int bin = std::clamp(static_cast<int>((x[i].z - z_wall) / parts.bin_width()), 0, parts.bins() - 1);
+      const Vec3 vu = u.inv_u0 * v[i];
+      parts.add_run(block, bin, 1.0, vu.x, vu.y, vu.z, vu.z * vu.z, u.spin_scale * w[i]);
+    }
+    parts.end_sample();
+  }
+  EXPECT_EQ(blocks, (std::vector<int>{0, 0, 1, 1, 2, 2, 2}));
+  EXPECT_EQ(parts.samples(), planned);
+  EXPECT_EQ(parts.block_samples(), whole.block_samples());
+  EXPECT_EQ(parts.sums(), whole.sums());
+  EXPECT_EQ(parts.totals(), whole.totals());
+  EXPECT_THROW(parts.end_sample(), std::logic_error);
+
+  std::vector<double> one(static_cast<std::size_t>(parts.bins()) * kBinFields, 0.0);
+  one[kBinFields + 1] = 0.25;  // bin 1, Σv_x
+  const double totals[3] = {1.0, 2.0, 3.0};
+  const double before = parts.at(1, 1)[1], total_before = parts.totals()[3 + 2];
+  parts.add_sums(1, one, totals);
+  EXPECT_EQ(parts.at(1, 1)[1], before + 0.25);
+  EXPECT_EQ(parts.totals()[3 + 2], total_before + 3.0);
+  EXPECT_THROW(parts.add_sums(1, std::vector<double>(kBinFields), totals), std::invalid_argument);
+
+  Sampler::State wrong = whole.state();
+  wrong.totals.pop_back();
+  Sampler restored;
+  restored.init(s, planned);
+  EXPECT_FALSE(restored.restore(wrong));
+  EXPECT_EQ(restored.samples(), 0);
+  EXPECT_TRUE(restored.restore(whole.state()));
+  EXPECT_EQ(restored.sums(), whole.sums());
+  EXPECT_EQ(restored.samples(), planned);
+}
+
 }  // namespace
 }  // namespace stickslip::bulk
 
@@ -107,7 +170,7 @@ TEST(Sampler, HeightAverageIgnoresCentresOverlappingTheBase) {
       w[i] = {cold * gsl_ran_gaussian(rng.get(), sigma_w), cold * gsl_ran_gaussian(rng.get(), sigma_w),
               cold * gsl_ran_gaussian(rng.get(), sigma_w)};
     }
-    sampler.add(x, v, w, 0.0, u0, 1.0);
+    sampler.add(x, v, w, 0.0);
   }
   const BedStatistics st = analyse(sampler, s, s.sample_interval, 0.5);
   ASSERT_GT(st.profile[0].count, 0.0);  // the overlapping samples are in the profile ...
