@@ -45,14 +45,17 @@ namespace stickslip::bulk::event {
 
 // Simultaneous events are processed in this order (the enumerator order).
 // wall_zone: a particle falls into the reach of the bottom wall (its full prediction follows).
-enum class EventType : std::uint8_t { pair_collision, bottom_wall, top_wall, cell_crossing, wall_zone, sample };
+// Sampling is no event: the engine advances to each sampling instant of the run's clock (the end of
+// an advance) and samples there, between events.
+enum class EventType : std::uint8_t { pair_collision, bottom_wall, top_wall, cell_crossing, wall_zone };
+inline constexpr EventType kLastEventType = EventType::wall_zone;
 
 inline constexpr std::int32_t kNoParticle = -1;
 
 struct Event {
   double time = 0.0;
-  EventType type = EventType::sample;
-  std::int32_t a = kNoParticle;  // particle, or kNoParticle (e.g. a sampling event)
+  EventType type = EventType::pair_collision;
+  std::int32_t a = kNoParticle;  // particle, or kNoParticle (an event of no particle)
   std::int32_t b = kNoParticle;  // partner particle, or kNoParticle (walls, cells)
   std::uint64_t count_a = 0;     // counters of a and b when scheduled
   std::uint64_t count_b = 0;

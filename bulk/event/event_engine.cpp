@@ -450,7 +450,6 @@ void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sa
                            EventType::bottom_wall, e.a);
         break;
       }
-      case EventType::sample: break;
     }
     ++events_;
     ++events_this_process_;
@@ -616,7 +615,7 @@ event::Event get_event(checkpoint_io::Reader& r, int n) {
   event::Event e;
   r.get(e.time);
   const auto type = r.get<std::uint8_t>();
-  if (type > static_cast<std::uint8_t>(EventType::sample)) throw std::runtime_error("checkpoint is corrupt (event type)");
+  if (type > static_cast<std::uint8_t>(event::kLastEventType)) throw std::runtime_error("checkpoint is corrupt (event type)");
   e.type = static_cast<EventType>(type);
   r.get(e.a);
   r.get(e.b);

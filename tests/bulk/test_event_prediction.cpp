@@ -657,7 +657,7 @@ TEST(Calendar, InvalidatedParticlesEventsAreDropped) {
   c.schedule(1.0, EventType::pair_collision, 0, 1);
   c.schedule(2.0, EventType::bottom_wall, 1);
   c.schedule(3.0, EventType::pair_collision, 2, 3);
-  c.schedule(4.0, EventType::sample, kNoParticle);
+  c.schedule(4.0, EventType::wall_zone, kNoParticle);  // an event of no particle: in a list of its own
   c.invalidate(1);  // particle 1 changed: both of its events are stale
   c.schedule(5.0, EventType::bottom_wall, 1);  // its new prediction is valid
   EXPECT_EQ(c.size(), 5u);
@@ -667,7 +667,8 @@ TEST(Calendar, InvalidatedParticlesEventsAreDropped) {
   const auto out = drain(c);
   ASSERT_EQ(out.size(), 3u);
   EXPECT_EQ(out[0].time, 3.0);
-  EXPECT_EQ(out[1].type, EventType::sample);
+  EXPECT_EQ(out[1].type, EventType::wall_zone);
+  EXPECT_EQ(out[1].a, kNoParticle);
   EXPECT_EQ(out[2].time, 5.0);
   EXPECT_EQ(out[2].count_a, 1u);
   // compact drops the stale ones without touching the order of the rest.
@@ -692,7 +693,7 @@ TEST(Calendar, TiesAreBrokenByTypeThenParticlesWhateverTheSchedulingOrder) {
   const std::vector<Item> items{{EventType::bottom_wall, 5, kNoParticle}, {EventType::pair_collision, 3, 7},
                                 {EventType::pair_collision, 3, 2},        {EventType::top_wall, 1, kNoParticle},
                                 {EventType::bottom_wall, 2, kNoParticle}, {EventType::pair_collision, 1, 9},
-                                {EventType::sample, kNoParticle, kNoParticle}};
+                                {EventType::wall_zone, kNoParticle, kNoParticle}};
   std::vector<Event> first;
   std::mt19937_64 rng(6);
   for (int trial = 0; trial < 20; ++trial) {
@@ -704,7 +705,7 @@ TEST(Calendar, TiesAreBrokenByTypeThenParticlesWhateverTheSchedulingOrder) {
     ASSERT_EQ(out.size(), items.size());
     if (trial == 0) {
       first = out;
-      // (time, type, a, b): pairs (1,9) (2,3) (3,7), walls 2 then 5, top 1, sample.
+      // (time, type, a, b): pairs (1,9) (2,3) (3,7), walls 2 then 5, top 1, the wall zone of no particle.
       EXPECT_EQ(out[0].a, 1);
       EXPECT_EQ(out[0].b, 9);
       EXPECT_EQ(out[1].a, 2);
@@ -714,7 +715,7 @@ TEST(Calendar, TiesAreBrokenByTypeThenParticlesWhateverTheSchedulingOrder) {
       EXPECT_EQ(out[3].a, 2);
       EXPECT_EQ(out[4].a, 5);
       EXPECT_EQ(out[5].type, EventType::top_wall);
-      EXPECT_EQ(out[6].type, EventType::sample);
+      EXPECT_EQ(out[6].type, EventType::wall_zone);
     }
     for (std::size_t k = 0; k < out.size(); ++k) {
       EXPECT_EQ(out[k].type, first[k].type);
