@@ -335,22 +335,17 @@ void check(int flag, const char* what, const std::string& message) {
                              (message.empty() ? "" : ": " + message));
 }
 
+// The initial state y0 of the impact's pre-collision bodies, and the ODE's coefficients and its
+// tangential bookkeeping from it; returns the initial kinematics (the tolerances' scales).
 template <class Law>
-void integrate(ImpactResult& r) {
+ContactKinematics start_ode(ContactOde<Law>& ode, const ImpactResult& r, std::array<sunrealtype, kStateSize>& y0) {
   const ImpactSetup& su = r.setup;
-  const IntegratorSettings& set = r.settings;
-  const bool bdf = set.integrator == Integrator::cvode_bdf;
-  const auto ts = contact::timescales(su.law, su.contact);
-  const bool overlap_rule = Law::end_rule == EndRule::overlap;
-
-  ContactOde<Law> ode;
   ode.c = contact::coefficients(su.law, su.contact);
   ode.pair = su.contact == contact::ContactKind::pair;
   const double m = su.law.mass, R = 0.5 * su.law.diameter;
   ode.inv_m = 1.0 / m;
   ode.inv_inertia = 1.0 / (contact::kInertiaFactor * m * R * R);
-
-  std::array<sunrealtype, kStateSize> y0{};
+  y0 = {};
   put3(y0.data(), kVi, r.pre.v_i);
   put3(y0.data(), kVj, r.pre.v_j);
   put3(y0.data(), kOmegaI, r.pre.omega_i);
@@ -360,56 +355,165 @@ void integrate(ImpactResult& r) {
   ode.tangential = Law::friction && norm(kin0.slip_velocity) != 0.0;
   ode.reversal_sign = slip0 >= 0.0 ? 1.0 : -1.0;
   ode.reversed = slip0 == 0.0;  // nothing to reverse
+  return kin0;
+}
 
-  // Absolute tolerances: atol_scale times each component's natural scale. e_n is measured against
-  // v_n0 and β against |v_s0|, so normal (x) components scale with v_n0 and tangential ones with
-  // |v_s0|: with |G| for both, the atol-limited error of the small one dominates at grazing or
-  // near-normal incidence (Δβ ≈ 4e-8 at γ = 0.5°, rtol 1e-12).
+// Absolute tolerances: atol_scale times each component's natural scale. e_n is measured against
+// v_n0 and β against |v_s0|, so normal (x) components scale with v_n0 and tangential ones with
+// |v_s0|: with |G| for both, the atol-limited error of the small one dominates at grazing or
+// near-normal incidence (Δβ ≈ 4e-8 at γ = 0.5°, rtol 1e-12).
+std::array<sunrealtype, kStateSize> absolute_tolerances(const ImpactResult& r, const ContactKinematics& kin0,
+                                                        double omega_0) {
+  const double scale = r.settings.atol_scale, R = 0.5 * r.setup.law.diameter;
   const double vn0 = kin0.normal_velocity;
-  const double vs0 = norm(kin0.slip_velocity) > 0.0 ? norm(kin0.slip_velocity) : su.speed;
+  const double vs0 = norm(kin0.slip_velocity) > 0.0 ? norm(kin0.slip_velocity) : r.setup.speed;
   std::array<sunrealtype, kStateSize> atol{};
-  atol[kOverlap] = set.atol_scale * vn0 / ts.omega_0;
+  atol[kOverlap] = scale * vn0 / omega_0;
   for (int body : {kVi, kVj}) {
-    atol[body] = set.atol_scale * vn0;
-    atol[body + 1] = atol[body + 2] = set.atol_scale * vs0;
+    atol[body] = scale * vn0;
+    atol[body + 1] = atol[body + 2] = scale * vs0;
   }
-  for (int i = kOmegaI; i < kHistory; ++i) atol[i] = set.atol_scale * vs0 / R;
-  for (int i = kHistory; i < kStateSize; ++i) atol[i] = set.atol_scale * vs0 / ts.omega_0;
+  for (int i = kOmegaI; i < kHistory; ++i) atol[i] = scale * vs0 / R;
+  for (int i = kHistory; i < kStateSize; ++i) atol[i] = scale * vs0 / omega_0;
+  return atol;
+}
 
+// The SUNDIALS objects of one integration. Members are destroyed in reverse order: the CVODE
+// memory first, as the SUNDIALS examples free them, the context last; the error handler writes
+// into `message`, which outlives them all. Not movable (CVODE holds &message and the ODE).
+struct CvodeSession {
   std::string message;
-  SUNContext raw_ctx = nullptr;
-  if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw std::runtime_error("cvode impact: SUNContext_Create failed");
-  const ContextPtr ctx(raw_ctx);
-  const VectorPtr y(N_VNew_Serial(kStateSize, ctx.get()));
-  const VectorPtr abstol(N_VNew_Serial(kStateSize, ctx.get()));
-  if (!y || !abstol) throw std::runtime_error("cvode impact: N_VNew_Serial failed");
-  sunrealtype* yy = N_VGetArrayPointer(y.get());
-  std::copy(y0.begin(), y0.end(), yy);
-  ode.decide(yy, false);  // before CVodeInit, which copies y: the first touch may reset ξ
-  std::copy(atol.begin(), atol.end(), N_VGetArrayPointer(abstol.get()));
-  // Declared before the CVODE memory so that they outlive it (destruction runs in reverse order,
-  // CVodeFree first, as the SUNDIALS examples free them).
+  ContextPtr ctx;
+  VectorPtr y, abstol;
   MatrixPtr matrix;
   LinearSolverPtr linear;
   NonlinearSolverPtr fixed_point;
-  const CvodePtr mem(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()));
-  if (!mem) throw std::runtime_error("cvode impact: CVodeCreate failed");
-  check(CVodeSetErrHandlerFn(mem.get(), error_handler, &message), "CVodeSetErrHandlerFn", message);
-  check(CVodeInit(mem.get(), rhs_function<Law>, 0.0, y.get()), "CVodeInit", message);
-  check(CVodeSVtolerances(mem.get(), set.rtol, abstol.get()), "CVodeSVtolerances", message);
-  check(CVodeSetUserData(mem.get(), &ode), "CVodeSetUserData", message);
-  check(CVodeSetMaxNumSteps(mem.get(), 1000000), "CVodeSetMaxNumSteps", message);
-  if (bdf) {
-    matrix.reset(SUNDenseMatrix(kStateSize, kStateSize, ctx.get()));
-    if (!matrix) throw std::runtime_error("cvode impact: SUNDenseMatrix failed");
-    linear.reset(SUNLinSol_Dense(y.get(), matrix.get(), ctx.get()));
-    if (!linear) throw std::runtime_error("cvode impact: SUNLinSol_Dense failed");
-    check(CVodeSetLinearSolver(mem.get(), linear.get(), matrix.get()), "CVodeSetLinearSolver", message);
-  } else {
-    fixed_point.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()));
-    if (!fixed_point) throw std::runtime_error("cvode impact: SUNNonlinSol_FixedPoint failed");
-    check(CVodeSetNonlinearSolver(mem.get(), fixed_point.get()), "CVodeSetNonlinearSolver", message);
+  CvodePtr mem;
+  bool bdf = false;
+
+  CvodeSession() = default;
+  CvodeSession(const CvodeSession&) = delete;
+  CvodeSession& operator=(const CvodeSession&) = delete;
+
+  sunrealtype* state() const { return N_VGetArrayPointer(y.get()); }
+
+  // Creates the objects for `ode` from y0 (decided by ode.decide before CVodeInit, which copies y:
+  // the first touch may reset ξ) with tolerances rtol and atol: Adams with the fixed-point
+  // iteration, or BDF with dense Newton.
+  template <class Law>
+  void open(ContactOde<Law>& ode, const std::array<sunrealtype, kStateSize>& y0,
+            const std::array<sunrealtype, kStateSize>& atol, double rtol, bool use_bdf) {
+    bdf = use_bdf;
+    SUNContext raw_ctx = nullptr;
+    if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw std::runtime_error("cvode impact: SUNContext_Create failed");
+    ctx.reset(raw_ctx);
+    y.reset(N_VNew_Serial(kStateSize, ctx.get()));
+    abstol.reset(N_VNew_Serial(kStateSize, ctx.get()));
+    if (!y || !abstol) throw std::runtime_error("cvode impact: N_VNew_Serial failed");
+    sunrealtype* yy = state();
+    std::copy(y0.begin(), y0.end(), yy);
+    ode.decide(yy, false);
+    std::copy(atol.begin(), atol.end(), N_VGetArrayPointer(abstol.get()));
+    mem.reset(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()));
+    if (!mem) throw std::runtime_error("cvode impact: CVodeCreate failed");
+    check(CVodeSetErrHandlerFn(mem.get(), error_handler, &message), "CVodeSetErrHandlerFn", message);
+    check(CVodeInit(mem.get(), rhs_function<Law>, 0.0, y.get()), "CVodeInit", message);
+    check(CVodeSVtolerances(mem.get(), rtol, abstol.get()), "CVodeSVtolerances", message);
+    check(CVodeSetUserData(mem.get(), &ode), "CVodeSetUserData", message);
+    check(CVodeSetMaxNumSteps(mem.get(), 1000000), "CVodeSetMaxNumSteps", message);
+    if (bdf) {
+      matrix.reset(SUNDenseMatrix(kStateSize, kStateSize, ctx.get()));
+      if (!matrix) throw std::runtime_error("cvode impact: SUNDenseMatrix failed");
+      linear.reset(SUNLinSol_Dense(y.get(), matrix.get(), ctx.get()));
+      if (!linear) throw std::runtime_error("cvode impact: SUNLinSol_Dense failed");
+      check(CVodeSetLinearSolver(mem.get(), linear.get(), matrix.get()), "CVodeSetLinearSolver", message);
+    } else {
+      fixed_point.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()));
+      if (!fixed_point) throw std::runtime_error("cvode impact: SUNNonlinSol_FixedPoint failed");
+      check(CVodeSetNonlinearSolver(mem.get(), fixed_point.get()), "CVodeSetNonlinearSolver", message);
+    }
   }
+
+  // Adds the steps and right-hand-side evaluations of the piece just integrated to r.
+  void add_counters(ImpactResult& r) {
+    long int steps = 0, rhs = 0, rhs_jacobian = 0;
+    check(CVodeGetNumSteps(mem.get(), &steps), "CVodeGetNumSteps", message);
+    check(CVodeGetNumRhsEvals(mem.get(), &rhs), "CVodeGetNumRhsEvals", message);
+    if (bdf) check(CVodeGetNumLinRhsEvals(mem.get(), &rhs_jacobian), "CVodeGetNumLinRhsEvals", message);
+    r.steps += steps;
+    r.rhs_evaluations += rhs + rhs_jacobian;  // the difference-quotient Jacobian evaluates the law too
+  }
+};
+
+// The root functions of the piece that starts at t (every switch is a decreasing crossing); from
+// the second piece on, CVODE restarts there from the state in y.
+template <class Law>
+void start_piece(CvodeSession& cv, ContactOde<Law>& ode, int piece, double t, bool force_sign_root) {
+  ode.roots.clear();
+  ode.roots.push_back(Root::separation);
+  if (force_sign_root) ode.roots.push_back(Root::normal_force_sign);
+  if (ode.tangential) ode.roots.push_back(ode.sliding ? Root::slide_limit : Root::stick_limit);
+  if (!ode.reversed) ode.roots.push_back(Root::slip_reversal);
+  if (piece > 0) check(CVodeReInit(cv.mem.get(), t, cv.y.get()), "CVodeReInit", cv.message);
+  const int n_roots = static_cast<int>(ode.roots.size());
+  check(CVodeRootInit(cv.mem.get(), n_roots, root_function<Law>), "CVodeRootInit", cv.message);
+  std::vector<int> directions(ode.roots.size(), -1);
+  check(CVodeSetRootDirection(cv.mem.get(), directions.data()), "CVodeSetRootDirection", cv.message);
+}
+
+// Integrates from t to the next root that switches the phase (a slip reversal on the way is only
+// noted in r); t moves there. Returns CVODE's root flags of that stop, one per ode.roots.
+template <class Law>
+std::vector<int> integrate_to_switch(CvodeSession& cv, ContactOde<Law>& ode, double t_limit, double& t,
+                                     ImpactResult& r) {
+  std::vector<int> found(ode.roots.size());
+  bool switched = false;
+  while (!switched) {
+    sunrealtype t_reached = t;
+    const int flag = CVode(cv.mem.get(), t_limit, cv.y.get(), &t_reached, CV_NORMAL);
+    if (ode.bad_value) throw std::runtime_error("cvode impact: non-finite right-hand side");
+    check(flag, "CVode", cv.message);
+    t = t_reached;
+    if (flag != CV_ROOT_RETURN)
+      throw std::runtime_error("cvode impact: no separation within two contact times (missed root)");
+    check(CVodeGetRootInfo(cv.mem.get(), found.data()), "CVodeGetRootInfo", cv.message);
+    for (std::size_t i = 0; i < ode.roots.size(); ++i) {
+      if (found[i] == 0) continue;
+      if (ode.roots[i] == Root::slip_reversal) {
+        if (!ode.reversed) {
+          ode.reversed = true;
+          r.slip_reversed = true;
+          r.slip_reversal_time = t;
+        }
+      } else {
+        switched = true;
+      }
+    }
+  }
+  return found;
+}
+
+// Whether root `which` is among those found.
+template <class Law>
+bool found_root(const ContactOde<Law>& ode, const std::vector<int>& found, Root which) {
+  for (std::size_t i = 0; i < ode.roots.size(); ++i)
+    if (found[i] != 0 && ode.roots[i] == which) return true;
+  return false;
+}
+
+template <class Law>
+void integrate(ImpactResult& r) {
+  const ImpactSetup& su = r.setup;
+  const IntegratorSettings& set = r.settings;
+  const auto ts = contact::timescales(su.law, su.contact);
+  const bool overlap_rule = Law::end_rule == EndRule::overlap;
+
+  ContactOde<Law> ode;
+  std::array<sunrealtype, kStateSize> y0{};
+  const ContactKinematics kin0 = start_ode(ode, r, y0);
+  CvodeSession cv;
+  cv.open(ode, y0, absolute_tolerances(r, kin0, ts.omega_0), set.rtol, set.integrator == Integrator::cvode_bdf);
+  sunrealtype* yy = cv.state();
 
   // The contact ends by π/ω_d at the latest (the normal motion does not feel the tangential one);
   // integrating towards twice that only bounds a run whose separation root were missed.
@@ -421,65 +525,16 @@ void integrate(ImpactResult& r) {
   r.rhs_evaluations = 0;
   r.repulsive_end = 0.0;
 
-  auto collect_counters = [&] {
-    long int steps = 0, rhs = 0, rhs_jacobian = 0;
-    check(CVodeGetNumSteps(mem.get(), &steps), "CVodeGetNumSteps", message);
-    check(CVodeGetNumRhsEvals(mem.get(), &rhs), "CVodeGetNumRhsEvals", message);
-    if (bdf) check(CVodeGetNumLinRhsEvals(mem.get(), &rhs_jacobian), "CVodeGetNumLinRhsEvals", message);
-    r.steps += steps;
-    r.rhs_evaluations += rhs + rhs_jacobian;  // the difference-quotient Jacobian evaluates the law too
-  };
-
   constexpr int kMaxPieces = 10000;
   for (int piece = 0;; ++piece) {
     if (piece == kMaxPieces) throw std::runtime_error("cvode impact: more than 10000 phase switches");
-    ode.roots.clear();
-    ode.roots.push_back(Root::separation);
-    if (force_sign_root && repulsive) ode.roots.push_back(Root::normal_force_sign);
-    if (ode.tangential) ode.roots.push_back(ode.sliding ? Root::slide_limit : Root::stick_limit);
-    if (!ode.reversed) ode.roots.push_back(Root::slip_reversal);
-    if (piece > 0) check(CVodeReInit(mem.get(), t, y.get()), "CVodeReInit", message);
-    const int n_roots = static_cast<int>(ode.roots.size());
-    check(CVodeRootInit(mem.get(), n_roots, root_function<Law>), "CVodeRootInit", message);
-    std::vector<int> directions(ode.roots.size(), -1);  // every switch is a decreasing crossing
-    check(CVodeSetRootDirection(mem.get(), directions.data()), "CVodeSetRootDirection", message);
-
-    // Integrate to the next root that switches the phase (a slip reversal only gets noted).
-    std::vector<int> found(ode.roots.size());
-    bool switched = false;
-    while (!switched) {
-      sunrealtype t_reached = t;
-      const int flag = CVode(mem.get(), t_limit, y.get(), &t_reached, CV_NORMAL);
-      if (ode.bad_value) throw std::runtime_error("cvode impact: non-finite right-hand side");
-      check(flag, "CVode", message);
-      t = t_reached;
-      if (flag != CV_ROOT_RETURN)
-        throw std::runtime_error("cvode impact: no separation within two contact times (missed root)");
-      check(CVodeGetRootInfo(mem.get(), found.data()), "CVodeGetRootInfo", message);
-      for (std::size_t i = 0; i < ode.roots.size(); ++i) {
-        if (found[i] == 0) continue;
-        if (ode.roots[i] == Root::slip_reversal) {
-          if (!ode.reversed) {
-            ode.reversed = true;
-            r.slip_reversed = true;
-            r.slip_reversal_time = t;
-          }
-        } else {
-          switched = true;
-        }
-      }
-    }
-    collect_counters();
+    start_piece(cv, ode, piece, t, force_sign_root && repulsive);
+    const std::vector<int> found = integrate_to_switch(cv, ode, t_limit, t, r);
+    cv.add_counters(r);
     log_phase(r.phases, piece_start, t, ode.sliding);
     piece_start = t;
-
-    bool separated = false, force_sign = false;
-    for (std::size_t i = 0; i < ode.roots.size(); ++i) {
-      if (found[i] == 0) continue;
-      separated |= ode.roots[i] == Root::separation;
-      force_sign |= ode.roots[i] == Root::normal_force_sign;
-    }
-    if (separated) break;
+    if (found_root(ode, found, Root::separation)) break;
+    const bool force_sign = found_root(ode, found, Root::normal_force_sign);
     if (ode.sliding) ode.set_slaved_history(yy);  // leave the slide with the cap's history
     if (force_sign) {
       repulsive = false;
