@@ -156,14 +156,148 @@ double reference_samples_per_contact(const ImpactSetup& su) {
   return 96.0 / (2.0 * std::numbers::pi) * (std::numbers::pi / wd) * std::max(wd, w_fast);
 }
 
+namespace {
+
+// A segment of constant sign q of F_n: [0, t*] repulsive, then (overlap rule) [t*, t_end] attractive.
+struct Segment {
+  double t0, t1, q;
+};
+
+// The tangential motion of one contact, piece by piece: sticks (the damped oscillator) and slides
+// (the slip from the normal impulse), each ended at the first switch found by first_crossing.
+struct TangentialMotion {
+  Tangential tg;
+  NormalMotion nm;
+  Oscillator stick_osc;
+  double effective_mass = 0.0;
+  double h = 0.0;          // first_crossing's sampling step
+  double s_initial = 0.0;  // the pre-collision slip along k̂
+  long evals = 0;
+  bool reversed = false;
+  double reversal_time = 0.0;
+
+  double cap(const Segment& seg, double t) const { return tg.mu * seg.q * nm.force(t); }  // μ|F_n| on seg
+  double cap_rate(const Segment& seg, double t) const { return tg.mu * seg.q * nm.force_rate(t); }
+  TState stick_at(const TState& s0, double t0, double t) const {
+    TState out;
+    stick_osc.advance(s0.xi, s0.s, t - t0, out.xi, out.s);
+    return out;
+  }
+  double trial(const TState& s) const { return -tg.k_t * s.xi - tg.c_t * s.s; }
+
+  // The first reversal of the slip's sign in (t0, t1], if none was found before.
+  template <class F>
+  void note_reversal(F&& slip_of_t, double t0, double t1) {
+    if (reversed || s_initial == 0.0) return;
+    const double sgn = s_initial > 0 ? 1.0 : -1.0;
+    const double tr = first_crossing([&](double t) { return -sgn * slip_of_t(t); }, t0, t1, h, evals);
+    if (tr <= t1) {
+      reversed = true;
+      reversal_time = tr;
+    }
+  }
+
+  // Decide the phase at t from the state (LAMMPS cap semantics in continuous time: docs/model.md):
+  // true to slide, in direction sigma. May reset the history onto the cap.
+  bool decide(const Segment& seg, TState& s, double t, double& sigma) const {
+    const double ft = trial(s), cp = cap(seg, t);
+    const double scale = std::max({std::abs(ft), std::abs(cp), 1e-300});
+    if (std::abs(ft) < cp - 1e-12 * scale) return false;
+    sigma = ft != 0.0 ? (ft > 0 ? 1.0 : -1.0) : (-tg.k_t * s.s > 0 ? 1.0 : -1.0);
+    if (std::abs(ft) > cp + 1e-12 * scale) {
+      // Above the cap (at t* of the overlap rule the cap is zero): reset the history onto it,
+      // then the state sits on the cap and the rate test below decides, as for equality.
+      s.xi = (-sigma * cp - tg.c_t * s.s) / tg.k_t;
+    }
+    const double on_cap_force = sigma * cp;
+    const double free_rate = -tg.k_t * s.s - tg.c_t * on_cap_force / tg.m_t;
+    return sigma * free_rate > cap_rate(seg, t);
+  }
+
+  // A stick from (st, t0) to the first time |F_trial| reaches the cap, or the segment's end; st moves there.
+  double stick_until_switch(const Segment& seg, TState& st, double t0) {
+    const TState s0 = st;
+    auto f_plus = [&](double tt) { return trial(stick_at(s0, t0, tt)) - cap(seg, tt); };
+    auto f_minus = [&](double tt) { return -trial(stick_at(s0, t0, tt)) - cap(seg, tt); };
+    const double ta = first_crossing(f_plus, t0, seg.t1, h, evals);
+    const double tb = first_crossing(f_minus, t0, std::min(ta, seg.t1), h, evals);
+    const double t_next = std::min({ta, tb, seg.t1});
+    note_reversal([&](double tt) { return stick_at(s0, t0, tt).s; }, t0, t_next);
+    st = stick_at(s0, t0, t_next);
+    return t_next;
+  }
+
+  // A slide in direction sg from (st, t0) to the slide → stick root, or the segment's end; st moves
+  // there (the history on the cap).
+  double slide_until_switch(const Segment& seg, TState& st, double t0, double sg) {
+    const TState s0 = st;
+    const double vn_start = nm.velocity(t0);
+    auto slip_at = [&](double tt) {  // m_t Δs = σ μ q m_eff (v_n(t0) − v_n(t))
+      return s0.s + sg * tg.mu * seg.q * effective_mass * (vn_start - nm.velocity(tt)) / tg.m_t;
+    };
+    auto h2 = [&](double tt) {  // > 0 when the slide must stop
+      const double ft = sg * cap(seg, tt);
+      return cap_rate(seg, tt) - sg * (-tg.k_t * slip_at(tt) - tg.c_t * ft / tg.m_t);
+    };
+    const double ta = first_crossing(h2, t0, seg.t1, h, evals);
+    const double t_next = std::min(ta, seg.t1);
+    note_reversal(slip_at, t0, t_next);
+    st.s = slip_at(t_next);
+    st.xi = (-sg * cap(seg, t_next) - tg.c_t * st.s) / tg.k_t;
+    return t_next;
+  }
+
+  // The pieces of one segment from state st at seg.t0 (st at seg.t1 after), logged in r.phases.
+  void integrate_segment(const Segment& seg, TState& st, ImpactResult& r) {
+    double t = seg.t0;
+    double sigma = 1.0;
+    bool sliding = decide(seg, st, t, sigma);
+    while (t < seg.t1) {
+      ++r.steps;
+      const double t0 = t;
+      const double t_next = sliding ? slide_until_switch(seg, st, t0, sigma) : stick_until_switch(seg, st, t0);
+      log_phase(r.phases, t0, t_next, sliding);
+      t = t_next;
+      if (t < seg.t1) {
+        if (sliding) {
+          sliding = false;  // the slide→stick root: the spring takes over below the cap
+        } else {
+          sliding = true;
+          const double ft = trial(st);
+          sigma = ft > 0 ? 1.0 : -1.0;
+          st.xi = (-sigma * cap(seg, t) - tg.c_t * st.s) / tg.k_t;
+        }
+      }
+    }
+  }
+};
+
+// The post-collision state from the impulses: normal m_eff Δv_n, tangential m_t Δs (on i; −J on j).
+void apply_impulses(ImpactResult& r, double impulse_n, double impulse_t) {
+  const ImpactSetup& su = r.setup;
+  const Vec3 n{1, 0, 0}, k{0, 1, 0};
+  const double R = 0.5 * su.law.diameter, m = su.law.mass;
+  const double inertia = contact::kInertiaFactor * m * R * R;
+  const Vec3 J = -impulse_n * n + impulse_t * k;  // impulse on i
+  const Vec3 dw = (R / inertia) * cross(n, J);
+  r.post = r.pre;
+  r.post.v_i += J / m;
+  r.post.omega_i += dw;
+  if (su.contact == contact::ContactKind::pair) {
+    r.post.v_j -= J / m;
+    r.post.omega_j += dw;
+  }
+}
+
+}  // namespace
+
 void integrate_reference(ImpactResult& r) {
   const ImpactSetup& su = r.setup;
   const auto c = contact::coefficients(su.law, su.contact);
   const auto ts = contact::timescales(su.law, su.contact);
   const bool overlap_rule = su.law.end_rule == contact::EndRule::overlap;
   const Vec3 n{1, 0, 0}, k{0, 1, 0};
-  const double R = 0.5 * su.law.diameter, m = su.law.mass;
-  const double inertia = contact::kInertiaFactor * m * R * R;
+  const double R = 0.5 * su.law.diameter;
   const double I_hat = contact::kInertiaFactor;
   const double m_t = c.effective_mass * I_hat / (1.0 + I_hat);
   const Tangential tg{c.k_t, c.effective_mass * c.gamma_t, m_t, c.mu};
@@ -182,122 +316,22 @@ void integrate_reference(ImpactResult& r) {
   const bool friction = c.mu > 0.0 && st.s != 0.0;
   const Oscillator stick_osc(tg.c_t / (2.0 * m_t), std::sqrt(tg.k_t / m_t));
   const double period = 2.0 * std::numbers::pi / std::max(ts.omega_d, stick_osc.wd > 0 ? stick_osc.wd : 0.0);
-  const double h = period / 96.0;
-  long evals = 0;
-
-  // Segments of constant sign q of F_n: [0, t*] repulsive, then (overlap rule) [t*, t_end] attractive.
-  struct Segment {
-    double t0, t1, q;
-  };
-  std::vector<Segment> segments{{0.0, std::min(t_star, t_end), 1.0}};
-  if (overlap_rule && t_star < t_end) segments.push_back({t_star, t_end, -1.0});
-
-  auto stick_at = [&](const TState& s0, double t0, double t) {
-    TState out;
-    stick_osc.advance(s0.xi, s0.s, t - t0, out.xi, out.s);
-    return out;
-  };
-  auto trial = [&](const TState& s) { return -tg.k_t * s.xi - tg.c_t * s.s; };
-
-  bool reversed = false;
-  double reversal_time = 0.0;
-  auto note_reversal = [&](auto&& slip_of_t, double t0, double t1) {
-    if (reversed || s_initial == 0.0) return;
-    const double sgn = s_initial > 0 ? 1.0 : -1.0;
-    const double tr = first_crossing([&](double t) { return -sgn * slip_of_t(t); }, t0, t1, h, evals);
-    if (tr <= t1) {
-      reversed = true;
-      reversal_time = tr;
-    }
-  };
+  TangentialMotion motion{tg, nm, stick_osc, c.effective_mass, period / 96.0, s_initial};
 
   if (!friction) {
     r.phases.push_back({0.0, t_end, false});
   } else {
-    for (const Segment& seg : segments) {
-      double t = seg.t0;
-      auto cap = [&](double tt) { return tg.mu * seg.q * nm.force(tt); };  // μ|F_n| on this segment
-      auto cap_rate = [&](double tt) { return tg.mu * seg.q * nm.force_rate(tt); };
-      // Decide the phase at t from the state (LAMMPS cap semantics in continuous time: docs/model.md).
-      auto decide = [&](TState& s, double tt, double& sigma) {
-        const double ft = trial(s), cp = cap(tt);
-        const double scale = std::max({std::abs(ft), std::abs(cp), 1e-300});
-        if (std::abs(ft) < cp - 1e-12 * scale) return false;
-        sigma = ft != 0.0 ? (ft > 0 ? 1.0 : -1.0) : (-tg.k_t * s.s > 0 ? 1.0 : -1.0);
-        if (std::abs(ft) > cp + 1e-12 * scale) {
-          // Above the cap (at t* of the overlap rule the cap is zero): reset the history onto it,
-          // then the state sits on the cap and the rate test below decides, as for equality.
-          s.xi = (-sigma * cp - tg.c_t * s.s) / tg.k_t;
-        }
-        const double on_cap_force = sigma * cp;
-        const double free_rate = -tg.k_t * s.s - tg.c_t * on_cap_force / m_t;
-        return sigma * free_rate > cap_rate(tt);
-      };
-      double sigma = 1.0;
-      bool sliding = decide(st, t, sigma);
-      while (t < seg.t1) {
-        ++r.steps;
-        const TState s0 = st;
-        const double t0 = t;
-        double t_next;
-        if (!sliding) {
-          auto f_plus = [&](double tt) { return trial(stick_at(s0, t0, tt)) - cap(tt); };
-          auto f_minus = [&](double tt) { return -trial(stick_at(s0, t0, tt)) - cap(tt); };
-          const double ta = first_crossing(f_plus, t0, seg.t1, h, evals);
-          const double tb = first_crossing(f_minus, t0, std::min(ta, seg.t1), h, evals);
-          t_next = std::min({ta, tb, seg.t1});
-          note_reversal([&](double tt) { return stick_at(s0, t0, tt).s; }, t0, t_next);
-          st = stick_at(s0, t0, t_next);
-        } else {
-          const double sg = sigma;
-          const double vn_start = nm.velocity(t0);
-          auto slip_at = [&](double tt) {  // m_t Δs = σ μ q m_eff (v_n(t0) − v_n(t))
-            return s0.s + sg * tg.mu * seg.q * c.effective_mass * (vn_start - nm.velocity(tt)) / m_t;
-          };
-          auto h2 = [&](double tt) {  // > 0 when the slide must stop
-            const double ft = sg * cap(tt);
-            return cap_rate(tt) - sg * (-tg.k_t * slip_at(tt) - tg.c_t * ft / m_t);
-          };
-          const double ta = first_crossing(h2, t0, seg.t1, h, evals);
-          t_next = std::min(ta, seg.t1);
-          note_reversal(slip_at, t0, t_next);
-          st.s = slip_at(t_next);
-          st.xi = (-sg * cap(t_next) - tg.c_t * st.s) / tg.k_t;
-        }
-        log_phase(r.phases, t0, t_next, sliding);
-        t = t_next;
-        if (t < seg.t1) {
-          if (sliding) {
-            sliding = false;  // the slide→stick root: the spring takes over below the cap
-          } else {
-            sliding = true;
-            const double ft = trial(st);
-            sigma = ft > 0 ? 1.0 : -1.0;
-            st.xi = (-sigma * cap(t) - tg.c_t * st.s) / tg.k_t;
-          }
-        }
-      }
-    }
+    std::vector<Segment> segments{{0.0, std::min(t_star, t_end), 1.0}};
+    if (overlap_rule && t_star < t_end) segments.push_back({t_star, t_end, -1.0});
+    for (const Segment& seg : segments) motion.integrate_segment(seg, st, r);
   }
-  r.rhs_evaluations = evals;
-  r.slip_reversed = reversed;
-  r.slip_reversal_time = reversal_time;
+  r.rhs_evaluations = motion.evals;
+  r.slip_reversed = motion.reversed;
+  r.slip_reversal_time = motion.reversal_time;
   r.contact_duration = t_end;
   r.repulsive_end = std::min(t_star, t_end);
-
-  // Post-collision state from the impulses: normal m_eff Δv_n, tangential m_t Δs.
-  const double vn_end = nm.velocity(t_end);
-  const double impulse_n = c.effective_mass * (vn0 - vn_end);  // on i along −n̂
-  const double impulse_t = friction ? m_t * (st.s - s_initial) : 0.0;
-  const Vec3 J = -impulse_n * n + impulse_t * k;  // impulse on i
-  const Vec3 dw = (R / inertia) * cross(n, J);
-  r.post = r.pre;
-  r.post.v_i += J / m;
-  r.post.omega_i += dw;
-  if (su.contact == contact::ContactKind::pair) {
-    r.post.v_j -= J / m;
-    r.post.omega_j += dw;
-  }
+  const double impulse_n = c.effective_mass * (vn0 - nm.velocity(t_end));  // on i along −n̂
+  apply_impulses(r, impulse_n, friction ? m_t * (st.s - s_initial) : 0.0);
 }
 
 }  // namespace stickslip::collision
