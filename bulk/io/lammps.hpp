@@ -130,6 +130,10 @@ class ContactTracker {
 
  private:
   struct Open;
+  void continue_contact(Open& c, const DumpFrame& f, double dt, double vw);
+  Open begin(long i, long j, const DumpFrame& f, double t, double dt) const;
+  void mark_overlapping(const std::vector<std::size_t>& opened);
+  void close_ended(const DumpFrame& f, double dt, double vw);
   const Scene& scene_;
   DeckWall wall_;
   ContactLog& log_;

@@ -1,4 +1,5 @@
 // `stickslip analyze --lammps`: LAMMPS dumps read back into the bed's Sampler and ContactLog.
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -261,115 +262,111 @@ ContactTracker::ContactTracker(const Scene& scene, const DeckWall& wall, long at
 ContactTracker::~ContactTracker() = default;
 long ContactTracker::open() const { return static_cast<long>(open_.size()); }
 
-void ContactTracker::add(const DumpFrame& f) {
-  const double d = scene_.law.diameter, R = 0.5 * d, L = scene_.base_length, H = scene_.top_wall_height;
-  const double m = scene_.law.mass;
-  if (have_prev_ && f.step != prev_.step + 1)
-    throw DumpError("contact dump: timestep " + std::to_string(f.step) + " follows " + std::to_string(prev_.step) +
-                    " (line " + std::to_string(f.line) + "): the contact window needs every step");
-  for (std::size_t r = 0; r < f.id.size(); ++r) slot_cur_[f.id[r]] = static_cast<int>(r);
-  const double zw = wall_.z(f.step), vw = wall_.velocity(f.step);
-  const double dt = (*wall_.stages)[wall_.stage_of_step(f.step)].at("dt").get<double>();
-  const double t = wall_.time_of_step(f.step);
-
-  // Touching pairs of this frame: a grid of cells of side >= d over the atoms present.
-  std::vector<std::pair<long, long>> touching;  // (id_i < id_j) or (id, wall)
-  {
-    const int nc = std::max(1, static_cast<int>(std::floor(L / d)));
-    const double cell = L / nc;
-    std::unordered_map<long, std::vector<int>> cells;
-    auto key = [&](int cx, int cy, long cz) { return (cz * nc + cy) * nc + cx; };
-    auto cx_of = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - L * std::floor(x / L)) / cell)), 0, nc - 1); };
-    const double zlo = wall_.lo - 2.0;
-    for (std::size_t r = 0; r < f.id.size(); ++r)
-      cells[key(cx_of(f.x[r].x), cx_of(f.x[r].y), static_cast<long>(std::floor((f.x[r].z - zlo) / cell)))].push_back(
-          static_cast<int>(r));
-    for (std::size_t r = 0; r < f.id.size(); ++r) {
-      const int cx = cx_of(f.x[r].x), cy = cx_of(f.x[r].y);
-      const long cz = static_cast<long>(std::floor((f.x[r].z - zlo) / cell));
-      for (int ox = -1; ox <= 1; ++ox)
-        for (int oy = -1; oy <= 1; ++oy)
-          for (long oz = -1; oz <= 1; ++oz) {
-            const auto it = cells.find(key((cx + ox + nc) % nc, (cy + oy + nc) % nc, cz + oz));
-            if (it == cells.end()) continue;
-            for (int q : it->second) {
-              if (f.id[q] <= f.id[r]) continue;
-              Vec3 dx = f.x[q] - f.x[r];
-              dx.x -= L * std::round(dx.x / L);
-              dx.y -= L * std::round(dx.y / L);
-              if (norm2(dx) < d * d) touching.emplace_back(f.id[r], f.id[q]);
-            }
+namespace {
+// The touching pairs of a frame (id_i < id_j) and walls (id, kBottomWall / kTopWall), sorted: a
+// grid of cells of side >= d over the atoms present (periodic in x, y), the bottom wall at zw.
+std::vector<std::pair<long, long>> touching_in(const DumpFrame& f, const Scene& scene, double wall_lo, double zw) {
+  const double d = scene.law.diameter, R = 0.5 * d, L = scene.base_length, H = scene.top_wall_height;
+  std::vector<std::pair<long, long>> touching;
+  const int nc = std::max(1, static_cast<int>(std::floor(L / d)));
+  const double cell = L / nc;
+  std::unordered_map<long, std::vector<int>> cells;
+  auto key = [&](int cx, int cy, long cz) { return (cz * nc + cy) * nc + cx; };
+  auto cx_of = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - L * std::floor(x / L)) / cell)), 0, nc - 1); };
+  const double zlo = wall_lo - 2.0;
+  for (std::size_t r = 0; r < f.id.size(); ++r)
+    cells[key(cx_of(f.x[r].x), cx_of(f.x[r].y), static_cast<long>(std::floor((f.x[r].z - zlo) / cell)))].push_back(
+        static_cast<int>(r));
+  for (std::size_t r = 0; r < f.id.size(); ++r) {
+    const int cx = cx_of(f.x[r].x), cy = cx_of(f.x[r].y);
+    const long cz = static_cast<long>(std::floor((f.x[r].z - zlo) / cell));
+    for (int ox = -1; ox <= 1; ++ox)
+      for (int oy = -1; oy <= 1; ++oy)
+        for (long oz = -1; oz <= 1; ++oz) {
+          const auto it = cells.find(key((cx + ox + nc) % nc, (cy + oy + nc) % nc, cz + oz));
+          if (it == cells.end()) continue;
+          for (int q : it->second) {
+            if (f.id[q] <= f.id[r]) continue;
+            Vec3 dx = f.x[q] - f.x[r];
+            dx.x -= L * std::round(dx.x / L);
+            dx.y -= L * std::round(dx.y / L);
+            if (norm2(dx) < d * d) touching.emplace_back(f.id[r], f.id[q]);
           }
-      if (f.x[r].z - zw < R) touching.emplace_back(f.id[r], kBottomWall);
-      if (H - f.x[r].z < R) touching.emplace_back(f.id[r], kTopWall);
-    }
-    std::sort(touching.begin(), touching.end());
-    touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+        }
+    if (f.x[r].z - zw < R) touching.emplace_back(f.id[r], kBottomWall);
+    if (H - f.x[r].z < R) touching.emplace_back(f.id[r], kTopWall);
   }
+  std::sort(touching.begin(), touching.end());
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  return touching;
+}
 
-  auto state = [&](const DumpFrame& fr, const std::vector<int>& slot, long i, long j, double wall_v,
-                   collision::BodyState& s) {
-    const int a = slot[i], b = j >= 0 ? slot[j] : 0;
-    if (a < 0 || b < 0) return false;
-    const Vec3 wall{0, 0, wall_v};
-    s = {fr.v[a] - (j < 0 ? wall : Vec3{}), j >= 0 ? fr.v[b] : Vec3{}, fr.omega[a], j >= 0 ? fr.omega[b] : Vec3{}};
-    return true;
-  };
-  auto normal_of = [&](long i, long j) {
-    if (j == kBottomWall) return Vec3{0, 0, -1};
-    if (j == kTopWall) return Vec3{0, 0, 1};
-    Vec3 dx = f.x[slot_cur_[j]] - f.x[slot_cur_[i]];
-    dx.x -= L * std::round(dx.x / L);
-    dx.y -= L * std::round(dx.y / L);
-    return dx / norm(dx);
-  };
-  auto slip_of = [&](const collision::BodyState& s, const Vec3& n, bool pair) {
-    const Vec3 v = s.v_i - s.v_j;  // v_s = v_ij − v_n n̂ + R(ω_i + ω_j) × n̂
-    return v - dot(v, n) * n + cross(R * s.omega_i + (pair ? R : 0.0) * s.omega_j, n);
-  };
+// The body state of contact (i, j) in frame fr (slot: id → row, −1 absent), v_i relative to a wall
+// moving at wall_v; false if an atom is not in the frame.
+bool body_state(const DumpFrame& fr, const std::vector<int>& slot, long i, long j, double wall_v,
+                collision::BodyState& s) {
+  const int a = slot[i], b = j >= 0 ? slot[j] : 0;
+  if (a < 0 || b < 0) return false;
+  const Vec3 wall{0, 0, wall_v};
+  s = {fr.v[a] - (j < 0 ? wall : Vec3{}), j >= 0 ? fr.v[b] : Vec3{}, fr.omega[a], j >= 0 ? fr.omega[b] : Vec3{}};
+  return true;
+}
 
-  // Continue, open and close.
-  for (auto& c : open_) c.seen = false;
-  std::map<std::pair<long, long>, std::size_t> index;
-  for (std::size_t k = 0; k < open_.size(); ++k) index[{open_[k].i, open_[k].j}] = k;
-  std::vector<std::size_t> opened;
-  for (const auto& [i, j] : touching) {
-    const auto it = index.find({i, j});
-    if (it != index.end()) {
-      Open& c = open_[it->second];
-      c.seen = true;
-      c.last_step = f.step;
-      // The step's force on i from the change of its velocity: F = m(Δv/dt + g ẑ) (wall: the
-      // wall's own change of velocity is no force on i); sliding where |F_t| reaches μ F_n.
-      collision::BodyState now, before;
-      if (c.complete && state(f, slot_cur_, i, j, 0.0, now) && state(prev_, slot_prev_, i, j, 0.0, before)) {
-        const Vec3 n = normal_of(i, j);
-        const Vec3 F = m * ((now.v_i - before.v_i) / dt + Vec3{0, 0, scene_.gravity});
-        const double Fn = -dot(F, n);
-        const double Ft = norm(F - dot(F, n) * n);
-        const bool sliding = Fn > 0 && Ft >= scene_.law.mu * Fn * (1.0 - 1e-3);
-        collision::BodyState rel;
-        state(f, slot_cur_, i, j, j < 0 ? vw : 0.0, rel);
-        log_contact_step(c.a, dt, sliding, Fn, [&] { return slip_of(rel, c.a.rec.normal, j >= 0); });
-      }
-      continue;
-    }
-    if (!have_prev_) continue;  // touching at the window's first frame: not followed
-    Open c;
-    c.i = i;
-    c.j = j;
-    c.last_step = f.step;
-    c.seen = true;
-    collision::BodyState pre;
-    c.complete = state(prev_, slot_prev_, i, j, j < 0 ? wall_.velocity(prev_.step) : 0.0, pre);
-    const Vec3 n = normal_of(i, j);
-    c.a = begin_contact(static_cast<int>(i - 1), j >= 0 ? static_cast<int>(j - 1) : static_cast<int>(j), n, pre,
-                        slip_of(pre, n, j >= 0), t - 0.5 * dt);
-    index[{i, j}] = open_.size();
-    opened.push_back(open_.size());
-    open_.push_back(std::move(c));
-  }
-  // Binary, as the soft DEM: a contact opened now shares a particle with another touching now.
+// The contact normal from i to j (or to the wall) in frame f, periodic in x and y with period L.
+Vec3 normal_of(const DumpFrame& f, const std::vector<int>& slot, long i, long j, double L) {
+  if (j == kBottomWall) return Vec3{0, 0, -1};
+  if (j == kTopWall) return Vec3{0, 0, 1};
+  Vec3 dx = f.x[slot[j]] - f.x[slot[i]];
+  dx.x -= L * std::round(dx.x / L);
+  dx.y -= L * std::round(dx.y / L);
+  return dx / norm(dx);
+}
+
+// v_s = v_ij − v_n n̂ + R(ω_i + ω_j) × n̂ (a wall: R ω_i × n̂).
+Vec3 slip_of(const collision::BodyState& s, const Vec3& n, bool pair, double R) {
+  const Vec3 v = s.v_i - s.v_j;
+  return v - dot(v, n) * n + cross(R * s.omega_i + (pair ? R : 0.0) * s.omega_j, n);
+}
+}  // namespace
+
+// A step of a contact in progress: the step's force on i from the change of its velocity,
+// F = m(Δv/dt + g ẑ) (wall: the wall's own change of velocity is no force on i); sliding where
+// |F_t| reaches μ F_n.
+void ContactTracker::continue_contact(Open& c, const DumpFrame& f, double dt, double vw) {
+  const long i = c.i, j = c.j;
+  c.seen = true;
+  c.last_step = f.step;
+  collision::BodyState now, before;
+  if (!(c.complete && body_state(f, slot_cur_, i, j, 0.0, now) && body_state(prev_, slot_prev_, i, j, 0.0, before)))
+    return;
+  const Vec3 n = normal_of(f, slot_cur_, i, j, scene_.base_length);
+  const Vec3 F = scene_.law.mass * ((now.v_i - before.v_i) / dt + Vec3{0, 0, scene_.gravity});
+  const double Fn = -dot(F, n);
+  const double Ft = norm(F - dot(F, n) * n);
+  const bool sliding = Fn > 0 && Ft >= scene_.law.mu * Fn * (1.0 - 1e-3);
+  collision::BodyState rel;
+  body_state(f, slot_cur_, i, j, j < 0 ? vw : 0.0, rel);
+  const double R = 0.5 * scene_.law.diameter;
+  log_contact_step(c.a, dt, sliding, Fn, [&] { return slip_of(rel, c.a.rec.normal, j >= 0, R); });
+}
+
+// A contact that touches first in frame f (at t), its pre state from the previous frame.
+ContactTracker::Open ContactTracker::begin(long i, long j, const DumpFrame& f, double t, double dt) const {
+  Open c;
+  c.i = i;
+  c.j = j;
+  c.last_step = f.step;
+  c.seen = true;
+  collision::BodyState pre;
+  c.complete = body_state(prev_, slot_prev_, i, j, j < 0 ? wall_.velocity(prev_.step) : 0.0, pre);
+  const Vec3 n = normal_of(f, slot_cur_, i, j, scene_.base_length);
+  c.a = begin_contact(static_cast<int>(i - 1), j >= 0 ? static_cast<int>(j - 1) : static_cast<int>(j), n, pre,
+                      slip_of(pre, n, j >= 0, 0.5 * scene_.law.diameter), t - 0.5 * dt);
+  return c;
+}
+
+// Binary, as the soft DEM: a contact opened now shares a particle with another touching now.
+void ContactTracker::mark_overlapping(const std::vector<std::size_t>& opened) {
   for (std::size_t k : opened)
     for (std::size_t o = 0; o < open_.size(); ++o) {
       if (o == k || !open_[o].seen) continue;
@@ -377,7 +374,10 @@ void ContactTracker::add(const DumpFrame& f) {
       const bool shares = b.i == a.i || b.i == a.j || (b.j >= 0 && (b.j == a.i || b.j == a.j));
       if (shares) open_[k].a.rec.binary = open_[o].a.rec.binary = false;
     }
-  // Ended: not touching in this frame; post = this frame.
+}
+
+// Ended: not touching in frame f; post = this frame. Recorded in the log, or counted without states.
+void ContactTracker::close_ended(const DumpFrame& f, double dt, double vw) {
   std::vector<Open> still;
   for (auto& c : open_) {
     if (c.seen) {
@@ -385,7 +385,7 @@ void ContactTracker::add(const DumpFrame& f) {
       continue;
     }
     collision::BodyState post;
-    const bool have_post = state(f, slot_cur_, c.i, c.j, c.j < 0 ? vw : 0.0, post);
+    const bool have_post = body_state(f, slot_cur_, c.i, c.j, c.j < 0 ? vw : 0.0, post);
     if (!c.complete || !have_post) {
       ++without_states_;
       continue;
@@ -398,6 +398,36 @@ void ContactTracker::add(const DumpFrame& f) {
     }
   }
   open_ = std::move(still);
+}
+
+void ContactTracker::add(const DumpFrame& f) {
+  if (have_prev_ && f.step != prev_.step + 1)
+    throw DumpError(fmt::format("contact dump: timestep {} follows {} (line {}): the contact window needs every step",
+                                f.step, prev_.step, f.line));
+  for (std::size_t r = 0; r < f.id.size(); ++r) slot_cur_[f.id[r]] = static_cast<int>(r);
+  const double zw = wall_.z(f.step), vw = wall_.velocity(f.step);
+  const double dt = (*wall_.stages)[wall_.stage_of_step(f.step)].at("dt").get<double>();
+  const double t = wall_.time_of_step(f.step);
+
+  // Continue, open and close.
+  for (auto& c : open_) c.seen = false;
+  std::map<std::pair<long, long>, std::size_t> index;
+  for (std::size_t k = 0; k < open_.size(); ++k) index[{open_[k].i, open_[k].j}] = k;
+  std::vector<std::size_t> opened;
+  for (const auto& [i, j] : touching_in(f, scene_, wall_.lo, zw)) {
+    const auto it = index.find({i, j});
+    if (it != index.end()) {
+      continue_contact(open_[it->second], f, dt, vw);
+      continue;
+    }
+    if (!have_prev_) continue;  // touching at the window's first frame: not followed
+    index[{i, j}] = open_.size();
+    opened.push_back(open_.size());
+    open_.push_back(begin(i, j, f, t, dt));
+  }
+  mark_overlapping(opened);
+  close_ended(f, dt, vw);
+  // This frame becomes the previous one.
   for (long id : prev_.id) slot_prev_[id] = -1;
   for (long id : f.id) slot_cur_[id] = -1;
   prev_ = f;
