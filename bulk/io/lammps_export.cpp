@@ -11,13 +11,14 @@
 // timestep would make the phase jump, a stage followed by a stage of another dt is run on to a
 // whole number of periods of its own fix, and the next stage defines the wall afresh (phase 0):
 // the wall stays continuous (to within ω dt of phase) and the deck records every stage's t_0.
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <sstream>
+#include <utility>
 
 #include "bulk/io/lammps.hpp"
 #include "bulk/io/output.hpp"
@@ -29,11 +30,7 @@ namespace {
 // snapshot's header.
 double dump_line_bytes(long n) { return std::to_string(n).size() + 1 + 10 * 24.0; }
 constexpr double kSnapshotHeaderBytes = 300.0;
-std::string gigabytes(double b) {
-  char t[32];
-  std::snprintf(t, sizeof t, "%.3g GB", b / 1e9);
-  return t;
-}
+std::string gigabytes(double b) { return fmt::format("{:.3g} GB", b / 1e9); }
 }  // namespace
 
 nlohmann::json lammps_deck_plan(const Bed& bed, const LammpsExportOptions& opt, const std::string& deck_name) {
@@ -121,144 +118,190 @@ nlohmann::json lammps_deck_plan(const Bed& bed, const LammpsExportOptions& opt, 
   return plan;
 }
 
+namespace {
+
+// The deck's numbers are written at 17 significant digits (%.17g): they round-trip.
+template <class... Args>
+void put(std::string& out, fmt::format_string<Args...> format, Args&&... args) {
+  fmt::format_to(std::back_inserter(out), format, std::forward<Args>(args)...);
+}
+
+// The data file: the bed's current state (positions, velocities, spins).
+std::string data_file(const Bed& bed, const std::string& version, double zlo, double zhi) {
+  const Scene& s = bed.scene();
+  const double L = s.base_length;
+  std::string d;
+  put(d,
+      "LAMMPS data file written by stickslip {} (stickslip bed --export-lammps)\n\n{} atoms\n1 atom types\n\n"
+      "0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n{:.17g} {:.17g} zlo zhi\n\nAtoms # sphere\n\n",
+      version, bed.position().size(), L, L, zlo, zhi);
+  const double density = s.law.mass / (std::numbers::pi / 6.0 * std::pow(s.law.diameter, 3));
+  for (std::size_t i = 0; i < bed.position().size(); ++i) {
+    const Vec3& x = bed.position()[i];
+    put(d, "{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, s.law.diameter, density, x.x, x.y, x.z);
+  }
+  d += "\nVelocities\n\n";
+  for (std::size_t i = 0; i < bed.position().size(); ++i) {
+    const Vec3& v = bed.velocity()[i];
+    const Vec3& w = bed.omega()[i];
+    put(d, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, v.x, v.y, v.z, w.x, w.y, w.z);
+  }
+  return d;
+}
+
+// What the deck's writers share: the scene, its contact coefficients, the plan, the wall.
+struct Deck {
+  const Scene& s;
+  const RunInfo& info;
+  const nlohmann::json& plan;
+  std::string deck_name, data_name;
+  contact::ContactCoefficients pc, wc;
+  double lo = 0.0, period = 0.0;
+  bool window = false;
+
+  // The moving bottom wall (LAMMPS wiggle), defined afresh at each new wall origin.
+  void bottom_wall(std::string& o) const {
+    put(o, "fix bottom all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane {:.17g} NULL wiggle z "
+           "{:.17g} {:.17g}\n",
+        wc.k_n, wc.k_t, wc.gamma_n, wc.gamma_t, wc.mu, lo, s.amplitude, period);
+  }
+
+  // The comment lines: provenance, how to run and analyse it, the dumps, the coefficients, and the
+  // plan (kLammpsDeckTag) that stickslip analyze reads back.
+  void header(std::string& o) const {
+    put(o, "{} {}\n# command: {}\n", kLammpsDeckFirstLine, info.provenance.version, info.provenance.command_line);
+    put(o, "# run it in this directory: lmp -in {0}  (or mpirun -np P lmp -in {0})\n", deck_name);
+    put(o, "# then: stickslip analyze --lammps {} --out DIR\n", deck_name);
+    put(o, "# dumps: {} (id x y z vx vy vz omegax omegay omegaz every sample_interval in sampling stages): about {}",
+        plan["states_dump"].get<std::string>(), gigabytes(plan["states_dump_bytes"].get<double>()));
+    if (window)
+      put(o, "; {} (every step for {:.17g} time units, the atoms within {:.17g} d of a contact): at most {} (all atoms "
+             "every step), in a dilute bed a few % of it",
+          plan["contact_dump"].get<std::string>(), plan["contact_window"]["time"].get<double>(),
+          plan["near_gap"].get<double>(), gigabytes(plan["contact_dump_max_bytes"].get<double>()));
+    const double wall_zeta = wc.gamma_n / (2 * std::sqrt(wc.k_n / wc.effective_mass));
+    put(o, "\n# pair:  k_n = {:.17g}, k_t = {:.17g}, gamma_n = {:.17g} (per unit m_eff = m/2; e_n = {:.17g})\n", pc.k_n,
+        pc.k_t, pc.gamma_n, contact::timescales(s.law, contact::ContactKind::pair).restitution_overlap);
+    put(o, "# wall:  gamma_n = {:.17g} (per unit m_eff = m; e_n = {:.17g})\n", wc.gamma_n,
+        std::exp(-std::numbers::pi * wall_zeta / std::sqrt(1 - std::pow(wall_zeta, 2))));
+    put(o, "# wall motion: LAMMPS wiggle z_w = {:.17g} + A (1 - cos 2 pi f (t - t_0)), t_0 per stage below{}\n", lo,
+        s.wall_motion == WallMotion::sine ? " (scene: A sin 2 pi f t; same motion a quarter period later)" : "");
+    put(o, "# {} {}\n", kLammpsDeckTag, plan.dump());
+  }
+
+  // The set-up: variables, units and box, the data file, the pair style, gravity, the walls, the
+  // integrator and the thermo output.
+  void setup(std::string& o) const {
+    put(o, "# override on the command line: -var skin S -var every E -var thermo T\nvariable skin index {:.17g}\n",
+        s.skin);
+    o += "variable every index 1\n"
+         "variable thermo index 100000\n"
+         "units lj\natom_style sphere\ndimension 3\nboundary p p f\ncomm_modify vel yes\n"
+         // MPI ranks split the base only: the bed is a thin layer at the bottom of a tall box, and
+         // LAMMPS's default would cut the longest side, z, leaving one rank with every particle.
+         "processors * * 1\n";
+    put(o, "read_data {}\n", data_name);
+    if (window) {
+      // pair zero reaches near_gap beyond contact, so that compute coord/atom may look that far.
+      put(o, "pair_style hybrid/overlay gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zero {:.17g}\n", pc.k_n,
+          pc.k_t, pc.gamma_n, pc.gamma_t, pc.mu, s.law.diameter + plan["near_gap"].get<double>());
+      o += "pair_coeff * * gran/hooke/history\npair_coeff * * zero\n";
+    } else {
+      put(o, "pair_style gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1\n", pc.k_n, pc.k_t, pc.gamma_n,
+          pc.gamma_t, pc.mu);
+      o += "pair_coeff * *\n";
+    }
+    o += "neighbor ${skin} bin\n"
+         "neigh_modify delay 0 every ${every} check yes\n";
+    put(o, "fix gravity all gravity {:.17g} vector 0 0 -1\n", s.gravity);
+    bottom_wall(o);
+    put(o, "fix top all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane NULL {:.17g}\n", wc.k_n,
+        wc.k_t, wc.gamma_n, wc.gamma_t, wc.mu, s.top_wall_height);
+    o += "fix integrate all nve/sphere\n"
+         "compute rke all erotate/sphere\n"
+         "thermo_style custom step time ke c_rke\n"
+         "thermo_modify norm no\n"
+         "thermo ${thermo}\n";
+  }
+
+  // The every-step contact dump of the window, from the stage's first step: the atoms near a
+  // contact (compute coord/atom, or within reach of a wall). Returns the steps it runs.
+  long contact_window(std::string& o, const nlohmann::json& st, const std::string& columns,
+                      const std::string& modify) const {
+    const double gap = plan["near_gap"].get<double>(), R = 0.5 * s.law.diameter, H = s.top_wall_height;
+    const long first = st["first_step"].get<long>();
+    const long w = plan["contact_window"]["last_step"].get<long>() - first;
+    put(o, "compute near all coord/atom cutoff {:.17g}\n", s.law.diameter + gap);
+    put(o, "variable zwall equal {:.17g}+{:.17g}*(1.0-cos(2.0*PI*(time-{:.17g})/{:.17g}))\n", lo, s.amplitude,
+        st["wall_origin_time"].get<double>(), period);
+    put(o, "variable near atom (c_near>0)||(z-v_zwall<{:.17g})||(z>{:.17g})\n", R + gap, H - R - gap);
+    put(o, "dump contacts all custom 1 {}{}\ndump_modify contacts{} thresh v_near == 1\n",
+        plan["contact_dump"].get<std::string>(), columns, modify);
+    put(o, "run {}\nundump contacts\nuncompute near\n", w);
+    return w;
+  }
+
+  // The stages: each its timestep, the wall defined afresh at a new origin, the states dump of the
+  // sampling stages (the first starts the file, later ones append) and the contact window.
+  void stages(std::string& o) const {
+    const std::string columns = " id x y z vx vy vz omegax omegay omegaz";
+    const std::string modify = " time yes units yes sort id format float %.17g";
+    double previous_origin = 0.0;
+    bool states_opened = false;
+    for (std::size_t k = 0; k < plan["stages"].size(); ++k) {
+      const auto& st = plan["stages"][k];
+      const long steps = st["steps"].get<long>(), first = st["first_step"].get<long>();
+      put(o, "# stage {}: dt = t_c/{:.17g}, steps {} to {}\ntimestep {:.17g}\n", st["name"].get<std::string>(),
+          s.stages[st["scene_stage"].get<int>()].steps_per_tc, first, first + steps, st["dt"].get<double>());
+      if (st["wall_origin_time"].get<double>() != previous_origin) {
+        o += "unfix bottom\n";
+        bottom_wall(o);
+        previous_origin = st["wall_origin_time"].get<double>();
+      }
+      const bool sample = st["sample"].get<bool>();
+      if (sample)
+        put(o, "dump states all custom {} {}{}\ndump_modify states{}{}\n", st["sample_every"].get<long>(),
+            plan["states_dump"].get<std::string>(), columns, states_opened ? " append yes" : "", modify);
+      if (sample) states_opened = true;
+      long done = 0;
+      if (window && plan["contact_window"]["stage"].get<int>() == st["scene_stage"].get<int>())
+        done = contact_window(o, st, columns, modify);
+      if (steps - done > 0 || steps == 0) put(o, "run {}\n", steps - done);
+      if (sample) o += "undump states\n";
+    }
+  }
+};
+
+}  // namespace
+
 void export_lammps(const std::string& path, const Bed& bed, const RunInfo& info, const LammpsExportOptions& opt) {
   const Scene& s = bed.scene();
-  const auto pc = s.coefficients(contact::ContactKind::pair);
-  const auto wc = s.coefficients(contact::ContactKind::wall);
   if (s.law.end_rule != contact::EndRule::overlap)
     throw contact::ParameterError("law.end_rule", std::string(contact::to_string(s.law.end_rule)),
                                   "overlap (LAMMPS gran/hooke/history has only the overlap rule)");
-  const double L = s.base_length, H = s.top_wall_height;
-  const std::string data_path = path + ".data";
   const std::string deck_name = std::filesystem::path(path).filename().string();
-  const std::string data_name = deck_name + ".data";
   nlohmann::json plan = lammps_deck_plan(bed, opt, deck_name);  // refuses before anything is written
   plan["scene"] = to_json(s);
   plan["code_version"] = info.provenance.version;
   plan["command"] = info.provenance.command_line;
-  const double lo = plan["wall"]["lo"].get<double>();
-  const double zlo = plan["box"][2][0].get<double>(), zhi = plan["box"][2][1].get<double>();
-  const double period = plan["wall"]["period"].get<double>();
-  const bool window = !plan["contact_dump"].is_null();
-
-  // Data file: the bed's current state (positions, velocities, spins).
-  std::ostringstream d;
-  d.precision(17);
-  d << "LAMMPS data file written by stickslip " << info.provenance.version << " (stickslip bed --export-lammps)\n\n"
-    << bed.position().size() << " atoms\n1 atom types\n\n"
-    << "0 " << L << " xlo xhi\n0 " << L << " ylo yhi\n" << zlo << ' ' << zhi << " zlo zhi\n\n"
-    << "Atoms # sphere\n\n";
-  const double density = s.law.mass / (std::numbers::pi / 6.0 * std::pow(s.law.diameter, 3));
-  for (std::size_t i = 0; i < bed.position().size(); ++i) {
-    const Vec3& x = bed.position()[i];
-    d << i + 1 << " 1 " << s.law.diameter << ' ' << density << ' ' << x.x << ' ' << x.y << ' ' << x.z << '\n';
-  }
-  d << "\nVelocities\n\n";
-  for (std::size_t i = 0; i < bed.position().size(); ++i) {
-    const Vec3& v = bed.velocity()[i];
-    const Vec3& w = bed.omega()[i];
-    d << i + 1 << ' ' << v.x << ' ' << v.y << ' ' << v.z << ' ' << w.x << ' ' << w.y << ' ' << w.z << '\n';
-  }
-
-  std::ostringstream o;
-  o.precision(17);
-  auto bottom_wall = [&] {
-    o << "fix bottom all wall/gran hooke/history " << wc.k_n << ' ' << wc.k_t << ' ' << wc.gamma_n << ' '
-      << wc.gamma_t << ' ' << wc.mu << " 1 zplane " << lo << " NULL wiggle z " << s.amplitude << ' ' << period
-      << "\n";
-  };
-  o << kLammpsDeckFirstLine << ' ' << info.provenance.version << "\n"
-    << "# command: " << info.provenance.command_line << "\n"
-    << "# run it in this directory: lmp -in " << deck_name << "  (or mpirun -np P lmp -in " << deck_name << ")\n"
-    << "# then: stickslip analyze --lammps " << deck_name << " --out DIR\n"
-    << "# dumps: " << plan["states_dump"].get<std::string>() << " (id x y z vx vy vz omegax omegay omegaz every "
-       "sample_interval in sampling stages): about "
-    << gigabytes(plan["states_dump_bytes"].get<double>());
-  if (window)
-    o << "; " << plan["contact_dump"].get<std::string>() << " (every step for "
-      << plan["contact_window"]["time"].get<double>() << " time units, the atoms within "
-      << plan["near_gap"].get<double>() << " d of a contact): at most "
-      << gigabytes(plan["contact_dump_max_bytes"].get<double>()) << " (all atoms every step), in a dilute bed a few % of it";
-  o << "\n"
-    << "# pair:  k_n = " << pc.k_n << ", k_t = " << pc.k_t << ", gamma_n = " << pc.gamma_n
-    << " (per unit m_eff = m/2; e_n = " << contact::timescales(s.law, contact::ContactKind::pair).restitution_overlap
-    << ")\n"
-    << "# wall:  gamma_n = " << wc.gamma_n << " (per unit m_eff = m; e_n = "
-    << std::exp(-std::numbers::pi * (wc.gamma_n / (2 * std::sqrt(wc.k_n / wc.effective_mass))) /
-                std::sqrt(1 - std::pow(wc.gamma_n / (2 * std::sqrt(wc.k_n / wc.effective_mass)), 2)))
-    << ")\n"
-    << "# wall motion: LAMMPS wiggle z_w = " << lo << " + A (1 - cos 2 pi f (t - t_0)), t_0 per stage below"
-    << (s.wall_motion == WallMotion::sine ? " (scene: A sin 2 pi f t; same motion a quarter period later)" : "")
-    << "\n"
-    << "# " << kLammpsDeckTag << ' ' << plan.dump() << "\n"
-    << "# override on the command line: -var skin S -var every E -var thermo T\n"
-    << "variable skin index " << s.skin << "\n"
-    << "variable every index 1\n"
-    << "variable thermo index 100000\n"
-    << "units lj\natom_style sphere\ndimension 3\nboundary p p f\ncomm_modify vel yes\n"
-    // MPI ranks split the base only: the bed is a thin layer at the bottom of a tall box, and
-    // LAMMPS's default would cut the longest side, z, leaving one rank with every particle.
-    << "processors * * 1\n"
-    << "read_data " << data_name << "\n";
-  if (window) {
-    // pair zero reaches near_gap beyond contact, so that compute coord/atom may look that far.
-    o << "pair_style hybrid/overlay gran/hooke/history " << pc.k_n << ' ' << pc.k_t << ' ' << pc.gamma_n << ' '
-      << pc.gamma_t << ' ' << pc.mu << " 1 zero " << s.law.diameter + plan["near_gap"].get<double>() << "\n"
-      << "pair_coeff * * gran/hooke/history\npair_coeff * * zero\n";
-  } else {
-    o << "pair_style gran/hooke/history " << pc.k_n << ' ' << pc.k_t << ' ' << pc.gamma_n << ' ' << pc.gamma_t << ' '
-      << pc.mu << " 1\n"
-      << "pair_coeff * *\n";
-  }
-  o << "neighbor ${skin} bin\n"
-    << "neigh_modify delay 0 every ${every} check yes\n"
-    << "fix gravity all gravity " << s.gravity << " vector 0 0 -1\n";
-  bottom_wall();
-  o << "fix top all wall/gran hooke/history " << wc.k_n << ' ' << wc.k_t << ' ' << wc.gamma_n << ' ' << wc.gamma_t
-    << ' ' << wc.mu << " 1 zplane NULL " << H << "\n"
-    << "fix integrate all nve/sphere\n"
-    << "compute rke all erotate/sphere\n"
-    << "thermo_style custom step time ke c_rke\n"
-    << "thermo_modify norm no\n"
-    << "thermo ${thermo}\n";
-  const std::string columns = " id x y z vx vy vz omegax omegay omegaz";
-  const std::string modify = " time yes units yes sort id format float %.17g";
-  double previous_origin = 0.0;
-  bool states_opened = false;  // the first sampling stage starts the file, later ones append
-  for (std::size_t k = 0; k < plan["stages"].size(); ++k) {
-    const auto& st = plan["stages"][k];
-    const long steps = st["steps"].get<long>(), first = st["first_step"].get<long>();
-    o << "# stage " << st["name"].get<std::string>() << ": dt = t_c/" << s.stages[st["scene_stage"].get<int>()].steps_per_tc
-      << ", steps " << first << " to " << first + steps << "\n"
-      << "timestep " << st["dt"].get<double>() << "\n";
-    if (st["wall_origin_time"].get<double>() != previous_origin) {
-      o << "unfix bottom\n";
-      bottom_wall();
-      previous_origin = st["wall_origin_time"].get<double>();
-    }
-    if (st["sample"].get<bool>())
-      o << "dump states all custom " << st["sample_every"].get<long>() << ' ' << plan["states_dump"].get<std::string>()
-        << columns << "\ndump_modify states" << (states_opened ? " append yes" : "") << modify << "\n";
-    if (st["sample"].get<bool>()) states_opened = true;
-    long done = 0;
-    if (window && plan["contact_window"]["stage"].get<int>() == st["scene_stage"].get<int>()) {
-      const double gap = plan["near_gap"].get<double>(), R = 0.5 * s.law.diameter;
-      const long w = plan["contact_window"]["last_step"].get<long>() - first;
-      o << "compute near all coord/atom cutoff " << s.law.diameter + gap << "\n"
-        << "variable zwall equal " << lo << "+" << s.amplitude << "*(1.0-cos(2.0*PI*(time-"
-        << st["wall_origin_time"].get<double>() << ")/" << period << "))\n"
-        << "variable near atom (c_near>0)||(z-v_zwall<" << R + gap << ")||(z>" << H - R - gap << ")\n"
-        << "dump contacts all custom 1 " << plan["contact_dump"].get<std::string>() << columns
-        << "\ndump_modify contacts" << modify << " thresh v_near == 1\n"
-        << "run " << w << "\n"
-        << "undump contacts\nuncompute near\n";
-      done = w;
-    }
-    if (steps - done > 0 || steps == 0) o << "run " << steps - done << "\n";
-    if (st["sample"].get<bool>()) o << "undump states\n";
-  }
-  write_file_atomic(data_path, d.str());
-  write_file_atomic(path, o.str());
+  const Deck deck{s,
+                  info,
+                  plan,
+                  deck_name,
+                  deck_name + ".data",
+                  s.coefficients(contact::ContactKind::pair),
+                  s.coefficients(contact::ContactKind::wall),
+                  plan["wall"]["lo"].get<double>(),
+                  plan["wall"]["period"].get<double>(),
+                  !plan["contact_dump"].is_null()};
+  const std::string data =
+      data_file(bed, info.provenance.version, plan["box"][2][0].get<double>(), plan["box"][2][1].get<double>());
+  std::string o;
+  deck.header(o);
+  deck.setup(o);
+  deck.stages(o);
+  write_file_atomic(path + ".data", data);
+  write_file_atomic(path, o);
 }
 
 }  // namespace stickslip::bulk
