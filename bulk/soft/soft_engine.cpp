@@ -239,187 +239,265 @@ STICKSLIP_CLONES bool moved_beyond(int n, const double* __restrict x, const doub
 }
 }  // namespace
 
+// One chunk of steps of one stage under Law: the step's constants, the contacts that end in the
+// step, and the parts of a step, each a function. Numbers are copied to locals in the loops (a
+// store through a double* could otherwise alias them and force reloads).
 template <class Law, bool Sampling>
-void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
-  constexpr bool kRotation = Law::friction;
-  const Stage& stage = scene_.stages[clock.stage];
-  const double dt = scene_.dt(stage), half_dt = 0.5 * dt;
-  const double m = scene_.law.mass, d = scene_.law.diameter, R = 0.5 * d;
-  const double inv_m = 1.0 / m, inv_I = 1.0 / (contact::kInertiaFactor * m * R * R);
-  const double d2 = d * d, half_skin2 = 0.25 * scene_.skin * scene_.skin;
-  const Vec3 weight{0.0, 0.0, -m * scene_.gravity};
-  const Vec3 down{0.0, 0.0, -1.0}, up{0.0, 0.0, 1.0};
-  const double H = scene_.top_wall_height;
-  const double deep_overlap = kMaxOverlapFraction * d;  // top wall (its loop is rare); see check_overlaps
+class SoftEngine::Stepper {
+ public:
+  Stepper(SoftEngine& e, RunClock& clock, ContactLog& log)
+      : e_(e), clock_(clock), log_(log), dt_(e.scene_.dt(e.scene_.stages[clock.stage])), half_dt_(0.5 * dt_),
+        d_(e.scene_.law.diameter), R_(0.5 * d_), half_skin2_(0.25 * e.scene_.skin * e.scene_.skin),
+        n3_(3 * e.n_) {
+    const double m = e.scene_.law.mass;
+    kick_v_ = half_dt_ * (1.0 / m);
+    kick_w_ = half_dt_ * (1.0 / (contact::kInertiaFactor * m * R_ * R_));
+    weight_z_ = -m * e.scene_.gravity;  // the weight m g, along −ẑ
+  }
 
+  void run(long steps);
+
+ private:
+  static constexpr bool kRotation = Law::friction;
   struct Ending {
     int id;
     int i, j;  // j < 0: wall
   };
-  std::vector<Ending> ending;
 
-  // Touch bookkeeping shared by the pair and wall loops. Returns false if the contact exerts no
-  // force this step (force rule: it has ended while the spheres still overlap).
-  auto track = [&](std::uint8_t& touch, int& record, Vec3& history, const contact::ContactCoefficients& c,
-                   const contact::ContactState& s, int i, int j, const Vec3& v_other) -> bool {
-    if constexpr (Law::end_rule == EndRule::force) {
-      if (touch == kEndedOverlapping) return false;
-      if (touch == kTouching && Law::contact_ended(c, s)) {
-        touch = kEndedOverlapping;
-        history = Vec3{};
-        if constexpr (Sampling)
-          if (record >= 0) {
-            ending.push_back({record, i, j});
-            record = -1;
-          }
-        return false;
-      }
-    }
-    if (touch == kApart) {
-      touch = kTouching;
-      if constexpr (Sampling) {
-        const auto k = contact::contact_kinematics(c, s);
-        collision::BodyState pre{v_[i] - (j < 0 ? v_other : Vec3{}), j >= 0 ? v_[j] : Vec3{}, w_[i],
-                                 j >= 0 ? w_[j] : Vec3{}};
-        // The first force acts at this step, over the half-kicks around it: from clock − dt/2.
-        record = open_contact(i, j, s.normal, pre, k.slip_velocity, clock.time - half_dt);
-      }
-    }
-    return true;
-  };
-  auto log_step = [&](int record, const contact::ContactCoefficients& c, const contact::ContactState& s,
-                      const contact::ContactForce& cf) {
-    if constexpr (Sampling) {
-      if (record < 0) return;
-      log_contact_step(active_[record], dt, cf.sliding, cf.normal_force,
-                       [&] { return contact::contact_kinematics(c, s).slip_velocity; });
-    }
-  };
-  auto separate = [&](std::uint8_t& touch, int& record, Vec3& history, int i, int j) {
-    if (touch == kApart) return;
-    if constexpr (kRotation) history = Vec3{};
-    if constexpr (Sampling)
-      if (record >= 0) {
-        ending.push_back({record, i, j});
-        record = -1;
-      }
-    touch = kApart;
-  };
+  double kick_drift(bool first_step);
+  void pair_forces();
+  template <int Wall>
+  void wall_forces(double plane, const Vec3& v_wall);
+  void close_ended_contacts(const Vec3& v_wall);
+  void final_half_kick();
+  bool track(std::uint8_t& touch, int& record, Vec3& history, const contact::ContactCoefficients& c,
+             const contact::ContactState& s, int i, int j, const Vec3& v_other);
+  void log_step(int record, const contact::ContactCoefficients& c, const contact::ContactState& s,
+                const contact::ContactForce& cf);
+  void separate(std::uint8_t& touch, int& record, Vec3& history, int i, int j);
 
-  // Kick-drift-kick, with the second half-kick of step n fused into the loop of the first
-  // half-kick of step n+1 (the same two additions in the same order: bitwise the same as two
-  // loops, so chunking never changes the trajectory), the force reset fused in as well.
-  // The particle loops run over the Vec3 arrays as flat arrays of 3N doubles (Vec3 is three
-  // packed doubles) through restrict pointers, so that they vectorise.
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  const int n3 = 3 * n_;
-  const double kick_v = half_dt * inv_m, kick_w = half_dt * inv_I, weight_z = weight.z;
-  auto kick_drift = [&](auto final_kick_first) -> double {
-    constexpr bool kFinal = decltype(final_kick_first)::value;
-    kick_and_drift<kFinal>(n3, kick_v, dt, &v_[0].x, &x_[0].x, &f_[0].x);
-    double* f = &f_[0].x;
-    for (int i = 0; i < n_; ++i) f[3 * i + 2] = weight_z;
-    if constexpr (kRotation) kick_only<kFinal>(n3, kick_w, &w_[0].x, &torque_[0].x);
-    return moved_beyond(n_, &x_[0].x, &x_build_[0].x, half_skin2) ? 2.0 * half_skin2 : 0.0;
-  };
+  SoftEngine& e_;
+  RunClock& clock_;
+  ContactLog& log_;
+  const double dt_, half_dt_, d_, R_, half_skin2_;
+  const int n3_;
+  double kick_v_ = 0.0, kick_w_ = 0.0, weight_z_ = 0.0;
+  std::vector<Ending> ending_;
+};
 
-  for (long step = 0; step < steps; ++step) {
-    const double max_disp2 = step == 0 ? kick_drift(std::false_type{}) : kick_drift(std::true_type{});
-    ++clock.step_in_stage;
-    clock.time = clock.stage_start_time + static_cast<double>(clock.step_in_stage) * dt;
-    if (max_disp2 > half_skin2) {
-      check_positions(clock.time);
-      check_overlaps(clock.time);
-      rebuild_neighbors();
-    }
-
-    // Forces at the new positions and half-step velocities.
-    // Pair loop over the list entries directly (owner i, partner j): in a dilute bed most
-    // particles have no partner, so there is no per-particle loop here.
-    const int* partner = pairs_.partner.data();
-    const int* owner = pairs_.owner.data();
-    const int n_entries = static_cast<int>(pairs_.size());
-    for (int e = 0; e < n_entries; ++e) {
-      const int i = owner[e], j = partner[e];
-      const Vec3 sep = x_[i] - x_[j] + pairs_.shift[e];  // r_i − r_j
-      const double r2 = norm2(sep);
-      if (r2 >= d2) {
-        if (pairs_.touch[e] != kApart) separate(pairs_.touch[e], pairs_.record[e], pairs_.history[e], i, j);
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const contact::ContactState s{(-1.0 / r) * sep, d - r, v_[i] - v_[j], w_[i], w_[j]};
-      if (!track(pairs_.touch[e], pairs_.record[e], pairs_.history[e], pair_c_, s, i, j, Vec3{})) continue;
-      const contact::ContactForce cf = Law::evaluate(pair_c_, s, pairs_.history[e], dt);
-      f_[i] += cf.force_on_i;
-      f_[j] -= cf.force_on_i;
-      if constexpr (kRotation) {
-        torque_[i] += cf.torque_on_i;
-        torque_[j] += cf.torque_on_j;
-      }
-      log_step(pairs_.record[e], pair_c_, s, cf);
-    }
-
-    // Bottom wall: moving plane z_w(t), normal from the particle to the wall = −ẑ.
-    const double z_wall = scene_.wall_position(clock.time);
-    const Vec3 v_wall{0.0, 0.0, scene_.wall_velocity(clock.time)};
-    for (int i : wall_candidates_) {
-      const double gap = x_[i].z - z_wall;
-      if (gap >= R) {
-        if (wall_touch_[i] != kApart) separate(wall_touch_[i], wall_record_[i], wall_history_[i], i, kBottomWall);
-        continue;
-      }
-      const contact::ContactState s{down, R - gap, v_[i] - v_wall, w_[i], Vec3{}};
-      if (!track(wall_touch_[i], wall_record_[i], wall_history_[i], wall_c_, s, i, kBottomWall, v_wall)) continue;
-      const contact::ContactForce cf = Law::evaluate(wall_c_, s, wall_history_[i], dt);
-      f_[i] += cf.force_on_i;
-      if constexpr (kRotation) torque_[i] += cf.torque_on_i;
-      log_step(wall_record_[i], wall_c_, s, cf);
-    }
-    // Top wall at H: only while a particle can reach it (decided at each neighbour build).
-    if (top_wall_active_) {
-      for (int i = 0; i < n_; ++i) {
-        const double gap = H - x_[i].z;
-        if (gap >= R) {
-          if (top_touch_[i] != kApart) separate(top_touch_[i], top_record_[i], top_history_[i], i, kTopWall);
-          continue;
+// Touch bookkeeping shared by the pair and wall loops. Returns false if the contact exerts no
+// force this step (force rule: it has ended while the spheres still overlap).
+template <class Law, bool Sampling>
+inline bool SoftEngine::Stepper<Law, Sampling>::track(std::uint8_t& touch, int& record, Vec3& history,
+                                                      const contact::ContactCoefficients& c,
+                                                      const contact::ContactState& s, int i, int j,
+                                                      const Vec3& v_other) {
+  if constexpr (Law::end_rule == EndRule::force) {
+    if (touch == kEndedOverlapping) return false;
+    if (touch == kTouching && Law::contact_ended(c, s)) {
+      touch = kEndedOverlapping;
+      history = Vec3{};
+      if constexpr (Sampling)
+        if (record >= 0) {
+          ending_.push_back({record, i, j});
+          record = -1;
         }
-        if (R - gap > deep_overlap) [[unlikely]]
-          note_overlap(i, kTopWall, R - gap, clock.time);
-        const contact::ContactState s{up, R - gap, v_[i], w_[i], Vec3{}};
-        if (!track(top_touch_[i], top_record_[i], top_history_[i], wall_c_, s, i, kTopWall, Vec3{})) continue;
-        const contact::ContactForce cf = Law::evaluate(wall_c_, s, top_history_[i], dt);
-        f_[i] += cf.force_on_i;
-        if constexpr (kRotation) torque_[i] += cf.torque_on_i;
-        log_step(top_record_[i], wall_c_, s, cf);
-      }
+      return false;
     }
-
+  }
+  if (touch == kApart) {
+    touch = kTouching;
     if constexpr (Sampling) {
-      // Contacts that ended this step (found apart; their last force acted a step ago): the
-      // post-collision state is the half-step velocity now, which holds the whole of that last
-      // force and nothing of this step's forces (a contact of the same particle beginning now
-      // does not leak into it). With no other force it is the impact solver's post state.
-      for (const Ending& en : ending) {
-        const Vec3 vw = en.j == kBottomWall ? v_wall : Vec3{};
-        collision::BodyState post{v_[en.i] - vw, en.j >= 0 ? v_[en.j] : Vec3{}, w_[en.i],
-                                  en.j >= 0 ? w_[en.j] : Vec3{}};
-        close_contact(en.id, post, clock.time - half_dt, log);  // found apart now: last force a step ago
-      }
-      ending.clear();
-      mark_overlapping_contacts();
+      const auto k = contact::contact_kinematics(c, s);
+      collision::BodyState pre{e_.v_[i] - (j < 0 ? v_other : Vec3{}), j >= 0 ? e_.v_[j] : Vec3{}, e_.w_[i],
+                               j >= 0 ? e_.w_[j] : Vec3{}};
+      // The first force acts at this step, over the half-kicks around it: from clock − dt/2.
+      record = e_.open_contact(i, j, s.normal, pre, k.slip_velocity, clock_.time - half_dt_);
     }
-    ++clock.total_steps;
-    if (deep_overlap_i_ >= 0) [[unlikely]]
-      report_deep_overlap();
   }
-  check_overlaps(clock.time);
-  // Second half-kick of the chunk's last step (fix nve/sphere final_integrate).
-  if (steps > 0) {
-    kick_final(n3, kick_v, &v_[0].x, &f_[0].x);
-    if constexpr (kRotation) kick_final(n3, kick_w, &w_[0].x, &torque_[0].x);
+  return true;
+}
+
+template <class Law, bool Sampling>
+inline void SoftEngine::Stepper<Law, Sampling>::log_step(int record, const contact::ContactCoefficients& c,
+                                                         const contact::ContactState& s,
+                                                         const contact::ContactForce& cf) {
+  if constexpr (Sampling) {
+    if (record < 0) return;
+    log_contact_step(e_.active_[record], dt_, cf.sliding, cf.normal_force,
+                     [&] { return contact::contact_kinematics(c, s).slip_velocity; });
   }
-  particle_steps_ += static_cast<double>(steps) * n_;
+}
+
+template <class Law, bool Sampling>
+inline void SoftEngine::Stepper<Law, Sampling>::separate(std::uint8_t& touch, int& record, Vec3& history, int i,
+                                                         int j) {
+  if (touch == kApart) return;
+  if constexpr (kRotation) history = Vec3{};
+  if constexpr (Sampling)
+    if (record >= 0) {
+      ending_.push_back({record, i, j});
+      record = -1;
+    }
+  touch = kApart;
+}
+
+// Kick-drift-kick, with the second half-kick of step n fused into the loop of the first
+// half-kick of step n+1 (the same two additions in the same order: bitwise the same as two
+// loops, so chunking never changes the trajectory), the force reset fused in as well.
+// The particle loops run over the Vec3 arrays as flat arrays of 3N doubles (Vec3 is three
+// packed doubles) through restrict pointers, so that they vectorise. Returns a displacement²
+// beyond skin²/4 if a particle moved that far since the last neighbour build, else 0.
+template <class Law, bool Sampling>
+double SoftEngine::Stepper<Law, Sampling>::kick_drift(bool first_step) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  const int n3 = n3_, n = e_.n_;
+  const double kick_v = kick_v_, kick_w = kick_w_, weight_z = weight_z_, dt = dt_, half_skin2 = half_skin2_;
+  if (first_step) {
+    kick_and_drift<false>(n3, kick_v, dt, &e_.v_[0].x, &e_.x_[0].x, &e_.f_[0].x);
+  } else {
+    kick_and_drift<true>(n3, kick_v, dt, &e_.v_[0].x, &e_.x_[0].x, &e_.f_[0].x);
+  }
+  double* f = &e_.f_[0].x;
+  for (int i = 0; i < n; ++i) f[3 * i + 2] = weight_z;
+  if constexpr (kRotation) {
+    if (first_step)
+      kick_only<false>(n3, kick_w, &e_.w_[0].x, &e_.torque_[0].x);
+    else
+      kick_only<true>(n3, kick_w, &e_.w_[0].x, &e_.torque_[0].x);
+  }
+  return moved_beyond(n, &e_.x_[0].x, &e_.x_build_[0].x, half_skin2) ? 2.0 * half_skin2 : 0.0;
+}
+
+// Pair forces at the new positions and half-step velocities, over the list entries directly (owner
+// i, partner j): in a dilute bed most particles have no partner, so there is no per-particle loop.
+template <class Law, bool Sampling>
+void SoftEngine::Stepper<Law, Sampling>::pair_forces() {
+  const double d = d_, d2 = d * d, dt = dt_;
+  PairList& pairs = e_.pairs_;
+  const contact::ContactCoefficients& c = e_.pair_c_;
+  std::vector<Vec3>&x = e_.x_, &v = e_.v_, &w = e_.w_, &f = e_.f_, &torque = e_.torque_;
+  const int* partner = pairs.partner.data();
+  const int* owner = pairs.owner.data();
+  const int n_entries = static_cast<int>(pairs.size());
+  for (int k = 0; k < n_entries; ++k) {
+    const int i = owner[k], j = partner[k];
+    const Vec3 sep = x[i] - x[j] + pairs.shift[k];  // r_i − r_j
+    const double r2 = norm2(sep);
+    if (r2 >= d2) {
+      if (pairs.touch[k] != kApart) separate(pairs.touch[k], pairs.record[k], pairs.history[k], i, j);
+      continue;
+    }
+    const double r = std::sqrt(r2);
+    const contact::ContactState s{(-1.0 / r) * sep, d - r, v[i] - v[j], w[i], w[j]};
+    if (!track(pairs.touch[k], pairs.record[k], pairs.history[k], c, s, i, j, Vec3{})) continue;
+    const contact::ContactForce cf = Law::evaluate(c, s, pairs.history[k], dt);
+    f[i] += cf.force_on_i;
+    f[j] -= cf.force_on_i;
+    if constexpr (kRotation) {
+      torque[i] += cf.torque_on_i;
+      torque[j] += cf.torque_on_j;
+    }
+    log_step(pairs.record[k], c, s, cf);
+  }
+}
+
+// The contacts with one wall, a plane at height `plane` moving at v_wall: the bottom wall (normal
+// from the particle to the wall −ẑ, the particles that can reach it at this neighbour build) or
+// the top wall (+ẑ, at rest, every particle; its deep overlaps noted here, its loop being rare).
+template <class Law, bool Sampling>
+template <int Wall>
+void SoftEngine::Stepper<Law, Sampling>::wall_forces(double plane, const Vec3& v_wall) {
+  static_assert(Wall == kBottomWall || Wall == kTopWall);
+  constexpr bool kTop = Wall == kTopWall;
+  const double R = R_, dt = dt_, deep_overlap = kMaxOverlapFraction * d_;
+  const Vec3 normal{0.0, 0.0, kTop ? 1.0 : -1.0};
+  std::vector<std::uint8_t>& touch = kTop ? e_.top_touch_ : e_.wall_touch_;
+  std::vector<int>& record = kTop ? e_.top_record_ : e_.wall_record_;
+  std::vector<Vec3>& history = kTop ? e_.top_history_ : e_.wall_history_;
+  const contact::ContactCoefficients& c = e_.wall_c_;
+  std::vector<Vec3>&x = e_.x_, &v = e_.v_, &w = e_.w_, &f = e_.f_, &torque = e_.torque_;
+  auto contact_with_wall = [&](int i) {
+    const double gap = kTop ? plane - x[i].z : x[i].z - plane;
+    if (gap >= R) {
+      if (touch[i] != kApart) separate(touch[i], record[i], history[i], i, Wall);
+      return;
+    }
+    if constexpr (kTop) {
+      if (R - gap > deep_overlap) [[unlikely]]
+        e_.note_overlap(i, kTopWall, R - gap, clock_.time);
+    }
+    // v − v_wall: for the wall at rest v itself (x − 0 = x, bitwise).
+    const contact::ContactState s{normal, R - gap, v[i] - v_wall, w[i], Vec3{}};
+    if (!track(touch[i], record[i], history[i], c, s, i, Wall, v_wall)) return;
+    const contact::ContactForce cf = Law::evaluate(c, s, history[i], dt);
+    f[i] += cf.force_on_i;
+    if constexpr (kRotation) torque[i] += cf.torque_on_i;
+    log_step(record[i], c, s, cf);
+  };
+  if constexpr (kTop) {
+    for (int i = 0; i < e_.n_; ++i) contact_with_wall(i);
+  } else {
+    for (int i : e_.wall_candidates_) contact_with_wall(i);
+  }
+}
+
+// Contacts that ended this step (found apart; their last force acted a step ago): the
+// post-collision state is the half-step velocity now, which holds the whole of that last
+// force and nothing of this step's forces (a contact of the same particle beginning now
+// does not leak into it). With no other force it is the impact solver's post state.
+template <class Law, bool Sampling>
+void SoftEngine::Stepper<Law, Sampling>::close_ended_contacts(const Vec3& v_wall) {
+  for (const Ending& en : ending_) {
+    const Vec3 vw = en.j == kBottomWall ? v_wall : Vec3{};
+    collision::BodyState post{e_.v_[en.i] - vw, en.j >= 0 ? e_.v_[en.j] : Vec3{}, e_.w_[en.i],
+                              en.j >= 0 ? e_.w_[en.j] : Vec3{}};
+    e_.close_contact(en.id, post, clock_.time - half_dt_, log_);  // found apart now: last force a step ago
+  }
+  ending_.clear();
+  e_.mark_overlapping_contacts();
+}
+
+// Second half-kick of the chunk's last step (fix nve/sphere final_integrate).
+template <class Law, bool Sampling>
+void SoftEngine::Stepper<Law, Sampling>::final_half_kick() {
+  kick_final(n3_, kick_v_, &e_.v_[0].x, &e_.f_[0].x);
+  if constexpr (kRotation) kick_final(n3_, kick_w_, &e_.w_[0].x, &e_.torque_[0].x);
+}
+
+template <class Law, bool Sampling>
+void SoftEngine::Stepper<Law, Sampling>::run(long steps) {
+  const Scene& scene = e_.scene_;
+  const double dt = dt_, half_skin2 = half_skin2_, H = scene.top_wall_height;
+  for (long step = 0; step < steps; ++step) {
+    const double max_disp2 = kick_drift(step == 0);
+    ++clock_.step_in_stage;
+    clock_.time = clock_.stage_start_time + static_cast<double>(clock_.step_in_stage) * dt;
+    if (max_disp2 > half_skin2) {
+      e_.check_positions(clock_.time);
+      e_.check_overlaps(clock_.time);
+      e_.rebuild_neighbors();
+    }
+    // Forces at the new positions and half-step velocities.
+    pair_forces();
+    const double z_wall = scene.wall_position(clock_.time);
+    const Vec3 v_wall{0.0, 0.0, scene.wall_velocity(clock_.time)};
+    wall_forces<kBottomWall>(z_wall, v_wall);
+    // Top wall at H: only while a particle can reach it (decided at each neighbour build).
+    if (e_.top_wall_active_) wall_forces<kTopWall>(H, Vec3{});
+    if constexpr (Sampling) close_ended_contacts(v_wall);
+    ++clock_.total_steps;
+    if (e_.deep_overlap_i_ >= 0) [[unlikely]]
+      e_.report_deep_overlap();
+  }
+  e_.check_overlaps(clock_.time);
+  if (steps > 0) final_half_kick();
+  e_.particle_steps_ += static_cast<double>(steps) * e_.n_;
+}
+
+template <class Law, bool Sampling>
+void SoftEngine::advance_steps(long steps, RunClock& clock, ContactLog& log) {
+  Stepper<Law, Sampling>(*this, clock, log).run(steps);
 }
 
 // ---------------------------------------------------------------------------------------------

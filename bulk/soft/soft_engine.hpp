@@ -46,6 +46,10 @@ class SoftEngine final : public Engine {
  private:
   template <class Law, bool Sampling>
   void advance_steps(long steps, RunClock& clock, ContactLog& log);
+  // The steps of one chunk: kick-drift, the pair forces, the forces of each wall, the contacts
+  // that ended (soft_engine.cpp).
+  template <class Law, bool Sampling>
+  class Stepper;
   void rebuild_neighbors();
   int open_contact(int i, int j, const Vec3& normal, const collision::BodyState& pre, const Vec3& slip, double t_start);
   void close_contact(int id, const collision::BodyState& post, double t_end, ContactLog& log);
