@@ -5,6 +5,7 @@
 // clock, the engine's own state, the contact log, the sampler. A file with a wrong magic, version, size or
 // checksum is refused. Native byte order and IEEE doubles (a checkpoint is for this machine
 // kind; it is not an archive format).
+#include <fmt/format.h>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -82,8 +83,8 @@ Bed Bed::deserialize(const std::string& bytes) {
   Reader head{bytes, sizeof kMagic, header};
   const auto version = head.get<std::uint32_t>();
   if (version != kFormatVersion)
-    throw std::runtime_error("checkpoint format version " + std::to_string(version) + " is not supported (expected " +
-                             std::to_string(kFormatVersion) + ")");
+    throw std::runtime_error(
+        fmt::format("checkpoint format version {} is not supported (expected {})", version, kFormatVersion));
   const auto size = head.get<std::uint64_t>();
   if (size != bytes.size() - header - sizeof(std::uint64_t))
     throw std::runtime_error("checkpoint size does not match its header (truncated or corrupt)");

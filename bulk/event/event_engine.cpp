@@ -1,11 +1,12 @@
 #include "bulk/event/event_engine.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -565,25 +566,21 @@ double EventEngine::total_energy(const RunClock& clock) const {
 collision::IntegratorSettings EventEngine::map_integrator(ContactKind kind) const { return map_settings(scene_, kind); }
 
 std::string EventEngine::integrator() const {
-  std::ostringstream o;
-  o.precision(6);
-  o << "event-driven hard spheres: exact parabolic flights under gravity, each collision applied instantly "
-       "through the collision map (e_n and beta against impact angle; "
-    << map_.provenance() << "); inelastic collapse by the TC model (a collision within t_c = " << tc_pair_
-    << " (pair), " << tc_wall_ << " (wall) of the particle's previous collision is elastic and smooth)";
-  return o.str();
+  return fmt::format("event-driven hard spheres: exact parabolic flights under gravity, each collision applied instantly "
+                     "through the collision map (e_n and beta against impact angle; {}); inelastic collapse by the TC "
+                     "model (a collision within t_c = {:.6g} (pair), {:.6g} (wall) of the particle's previous collision "
+                     "is elastic and smooth)",
+                     map_.provenance(), tc_pair_, tc_wall_);
 }
 
 std::string EventEngine::time_step_text() const {
-  std::ostringstream o;
-  o.precision(10);
-  o << "none (event-driven: the stages' steps_per_tc are not used by this engine); stages";
+  std::string o = "none (event-driven: the stages' steps_per_tc are not used by this engine); stages";
   for (std::size_t i = 0; i < scene_.stages.size(); ++i) {
     const StageGrid g = grid(static_cast<int>(i));
-    o << (i ? "; " : " ") << scene_.stages[i].name << ": " << g.quanta << " intervals of " << g.quantum
-      << (scene_.stages[i].sample ? " (sampled)" : "");
+    fmt::format_to(std::back_inserter(o), "{}{}: {} intervals of {:.10g}{}", i ? "; " : " ", scene_.stages[i].name,
+                   g.quanta, g.quantum, scene_.stages[i].sample ? " (sampled)" : "");
   }
-  return o.str();
+  return o;
 }
 
 void EventEngine::summarize(nlohmann::json& j, double wall_seconds) const {

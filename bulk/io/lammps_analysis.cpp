@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -141,9 +142,7 @@ bool DumpReader::next(DumpFrame& f) {
     if (*p != '\0') fail("atom line with more values than the " + std::to_string(cols.size()) + " the header names");
     const double id = val[where[0]];
     if (!(id >= 1 && id <= static_cast<double>(atoms_) && id == std::floor(id))) {
-      char t[40];
-      std::snprintf(t, sizeof t, "%.17g", id);
-      fail("atom id " + std::string(t) + " outside 1.." + std::to_string(atoms_));
+      fail(fmt::format("atom id {:.17g} outside 1..{}", id, atoms_));
     }
     f.id[a] = static_cast<long>(id);
     if (seen[f.id[a]]++) fail("atom id " + std::to_string(f.id[a]) + " twice in one snapshot");
@@ -443,15 +442,13 @@ EngineDescription LammpsRun::engine() const {
   e.name = "lammps";
   e.integrator = "LAMMPS fix nve/sphere with pair gran/hooke/history and fix wall/gran hooke/history (velocity Verlet "
                  "with rotation), read back from its dumps by stickslip analyze";
-  std::ostringstream o;
-  o.precision(10);
+  std::string o;
   for (std::size_t i = 0; i < scene.stages.size(); ++i) {
     const Stage& st = scene.stages[i];
-    if (i) o << "; ";
-    o << st.name << ": dt = t_c/" << st.steps_per_tc << " = " << scene.dt(st) << " for " << st.duration
-      << (st.sample ? " (sampled)" : "");
+    fmt::format_to(std::back_inserter(o), "{}{}: dt = t_c/{:.10g} = {:.10g} for {:.10g}{}", i ? "; " : "", st.name,
+                   st.steps_per_tc, scene.dt(st), st.duration, st.sample ? " (sampled)" : "");
   }
-  e.time_step_text = o.str();
+  e.time_step_text = o;
   double steps_per_tc = scene.stages.back().steps_per_tc;
   for (const auto& st : scene.stages)
     if (st.sample) steps_per_tc = st.steps_per_tc;

@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -60,7 +58,7 @@ std::string blow_up_cause(const Scene& s) {
 }  // namespace
 
 void SoftEngine::report_deep_overlap() const {
-  const std::string other = deep_overlap_j_ >= 0            ? "particle " + std::to_string(deep_overlap_j_)
+  const std::string other = deep_overlap_j_ >= 0            ? fmt::format("particle {}", deep_overlap_j_)
                             : deep_overlap_j_ == kBottomWall ? std::string("the bottom wall")
                                                              : std::string("the top wall");
   throw BlowUp(fmt::format("the bed blew up at t = {:.9g}: particle {} overlaps {} by {:.4g} d (more than {:g} d){}",
