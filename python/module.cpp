@@ -215,7 +215,10 @@ ParameterError calibrate_keyword_name(const ParameterError& e) {
     const std::string rest = n.substr(option.size());
     const auto blank = rest.find(' ');
     const std::string key = rest.substr(0, blank), tail = blank == std::string::npos ? "" : rest.substr(blank);
-    return e.renamed(option.substr(2, option.size() - 3) + "['" + key + "']" + tail);
+    std::string keyword = option.substr(2, option.size() - 3);  // "--fix " -> "fix"
+    keyword += "['" + key + "']";
+    keyword += tail;
+    return e.renamed(keyword);
   }
   return with_keyword_name(e);
 }

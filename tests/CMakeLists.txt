@@ -82,7 +82,7 @@ add_dependencies(test_sweep_cli stickslip)
 gtest_discover_tests(test_sweep_cli DISCOVERY_TIMEOUT 60)
 # `stickslip calibrate` (tests/app/test_calibrate_cli.cpp), incl. its law.json run by `stickslip bed`.
 add_executable(test_calibrate_cli app/test_calibrate_cli.cpp)
-target_link_libraries(test_calibrate_cli PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_calibrate_cli PRIVATE nlohmann_json::nlohmann_json fmt::fmt GTest::gtest_main)
 target_include_directories(test_calibrate_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(test_calibrate_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip>"
                            STICKSLIP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/calibrate_tmp")

@@ -359,7 +359,7 @@ std::vector<Event> EventCalendar::entries() const {
   return all;
 }
 
-void EventCalendar::restore(std::vector<Event> events, std::vector<std::uint64_t> counters) {
+void EventCalendar::restore(const std::vector<Event>& events, std::vector<std::uint64_t> counters) {
   counters_ = std::move(counters);
   clear();
   for (const Event& e : events) {

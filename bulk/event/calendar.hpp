@@ -144,7 +144,7 @@ class EventCalendar {
   // hold them) and the counters, and their restoration (stale entries of the input are dropped).
   std::vector<Event> entries() const;
   const std::vector<std::uint64_t>& counters() const { return counters_; }
-  void restore(std::vector<Event> events, std::vector<std::uint64_t> counters);
+  void restore(const std::vector<Event>& events, std::vector<std::uint64_t> counters);
 
  private:
   std::size_t list_of(std::int32_t particle) const {

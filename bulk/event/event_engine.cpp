@@ -261,7 +261,7 @@ void EventEngine::predict(int i, double now, int crossing) {
     shift_x[k] = sx[k % 3];
     shift_y[k] = sy[k / 3];
   }
-  static constexpr std::int8_t kColumnOfBit[27] = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4,
+  static constexpr std::uint8_t kColumnOfBit[27] = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4,
                                                    4, 5, 5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8};
   auto scan = [&](std::uint32_t bits) {
     while (bits) {
@@ -309,7 +309,7 @@ void EventEngine::predict(int i, double now, int crossing) {
 void EventEngine::schedule_next_crossing(int i, int cx, int cy, int layer) {
   const NextCrossing c =
       next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, cx, cy, layer, layers_, column_width_, layer_height_, scene_.gravity);
-  crossing_direction_[i] = static_cast<std::int8_t>(c.direction);
+  crossing_direction_[i] = static_cast<std::uint8_t>(c.direction);
   calendar_.schedule_crossing(c.time, i);
 }
 
@@ -706,7 +706,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   crossing_direction_.assign(n, 0);
   for (int i = 0; i < n_; ++i) {
     const int column = column_of(cell_[i]);
-    crossing_direction_[i] = static_cast<std::int8_t>(next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, column % columns_,
+    crossing_direction_[i] = static_cast<std::uint8_t>(next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, column % columns_,
                                                                     column / columns_, layer_of(cell_[i]), layers_,
                                                                     column_width_, layer_height_, scene_.gravity)
                                                           .direction);

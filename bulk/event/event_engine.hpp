@@ -131,7 +131,7 @@ class EventEngine final : public Engine {
   std::vector<std::int32_t> cell_;
   // The direction (Crossing) of the scheduled next crossing: a function of the stored state, kept
   // so that the crossing is not solved twice (recomputed by read_state).
-  std::vector<std::int8_t> crossing_direction_;
+  std::vector<std::uint8_t> crossing_direction_;  // 0..5: +x -x +y -y +z -z
   // The particles of each cell as a doubly linked list (most cells hold 0 or 1): head_ per cell,
   // Flight::next/previous_ per particle, −1 at the ends. Their order does not matter (calendar order).
   std::vector<std::int32_t> head_, previous_;

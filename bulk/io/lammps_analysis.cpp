@@ -96,7 +96,7 @@ bool DumpReader::next(DumpFrame& f) {
       const auto flags = words(s);
       if (flags.size() < 6 || flags[3] != "pp" || flags[4] != "pp" || flags[5][0] != 'f')
         fail("box boundaries '" + s.substr(17) + "': the deck's box is periodic in x, y and fixed in z (pp pp ff)");
-      for (int k = 0; k < 3; ++k) {
+      for (std::size_t k = 0; k < 3; ++k) {
         const auto b = words(value_line("box bounds"));
         if (b.size() < 2 || !close_to(std::stod(b[0]), box_[2 * k]) || !close_to(std::stod(b[1]), box_[2 * k + 1]))
           fail("box bounds '" + s + "' differ from the deck's [" + std::to_string(box_[2 * k]) + ", " +

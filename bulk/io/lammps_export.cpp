@@ -81,8 +81,10 @@ nlohmann::json lammps_deck_plan(const Bed& bed, const LammpsExportOptions& opt, 
   const double line = dump_line_bytes(n);
   double states_bytes = 0.0;
   for (const auto& st : stages)
-    if (st["sample"].get<bool>())
-      states_bytes += (st["steps"].get<long>() / st["sample_every"].get<long>() + 1) * (n * line + kSnapshotHeaderBytes);
+    if (st["sample"].get<bool>()) {
+      const long snapshots = st["steps"].get<long>() / st["sample_every"].get<long>() + 1;  // whole intervals
+      states_bytes += static_cast<double>(snapshots) * (n * line + kSnapshotHeaderBytes);
+    }
   plan["states_dump"] = deck_name + ".states.dump";
   plan["states_dump_bytes"] = states_bytes;
   double contact_bytes = 0.0;

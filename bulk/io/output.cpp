@@ -40,7 +40,8 @@ double sample_interval_taken(const Bed& bed) {
   for (int k = 0; k < static_cast<int>(s.stages.size()); ++k) {
     if (!s.stages[k].sample) continue;
     const StageGrid g = bed.engine().grid(k);
-    const double n = static_cast<double>(g.quanta / g.sample_every);
+    const long sampled = g.quanta / g.sample_every;  // the stage's samples: whole sampling intervals
+    const double n = static_cast<double>(sampled);
     samples += n;
     time += n * static_cast<double>(g.sample_every) * g.quantum;
   }

@@ -91,6 +91,7 @@ std::string summary_json(const RunRecord& run, const RunInfo& info, const RunSta
   j["scene"] = to_json(s);
   j["code_version"] = info.provenance.version;
   j["command"] = info.provenance.command_line;
+  // NOLINTNEXTLINE(bugprone-suspicious-missing-comma): each note is one sentence written in two literals
   j["notes"] = {
       "K = KE_T/KE_R, height averages (1/h) int_0^h over bins with particles, h = bed_height; errors are "
       "standard errors over `blocks` equal blocks of the sampled time",

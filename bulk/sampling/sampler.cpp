@@ -217,11 +217,13 @@ std::vector<ProfileRow> profile_errors(const std::vector<std::vector<ProfileRow>
     auto out = fields(err[bin]);
     for (int f = 1; f < kFields; ++f) {  // temperatures and means: defined where the bin is populated
       std::vector<double> x;
+      x.reserve(populated.size());
       for (auto& r : populated) x.push_back(*fields(r)[f]);
       double mean = 0;
       mean_stderr(x, mean, *out[f]);
     }
     std::vector<double> phi;  // the volume fraction is 0 in a block where the bin is empty
+    phi.reserve(blocks.size());
     for (const auto& rows : blocks) phi.push_back(bin < rows.size() ? rows[bin].volume_fraction : 0.0);
     double mean = 0;
     mean_stderr(phi, mean, err[bin].volume_fraction);
@@ -268,7 +270,7 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
   st.KE_R = all.ke_r;
   st.K = all.ke_r > 0 ? all.ke_t / all.ke_r : std::nan("");
   double tot_n = 0, tot_t = 0, tot_r = 0;
-  for (int b = 0; b < s.blocks(); ++b) {
+  for (std::size_t b = 0; b < static_cast<std::size_t>(s.blocks()); ++b) {
     tot_n += s.totals()[b * 3];
     tot_t += s.totals()[b * 3 + 1];
     tot_r += s.totals()[b * 3 + 2];

@@ -87,7 +87,7 @@ void NeighborSearch::build(const std::vector<Vec3>& position, const PairList& ol
   out.history.assign(m, Vec3{});
   out.touch.assign(m, kApart);
   out.record.assign(m, -1);
-  const bool have_old = old.offsets.size() == static_cast<std::size_t>(n + 1);
+  const bool have_old = old.offsets.size() == static_cast<std::size_t>(n) + 1;
   if (!have_old) return;
   for (int i = 0; i < n; ++i) {
     int a = old.offsets[i], b = out.offsets[i];

@@ -229,7 +229,7 @@ STICKSLIP_CLONES void kick_final(int n3, double kick, double* __restrict v, cons
 // Has any particle moved more than √limit2 since the last neighbour build?
 STICKSLIP_CLONES bool moved_beyond(int n, const double* __restrict x, const double* __restrict xb, double limit2) {
   long beyond = 0;
-  for (int i = 0; i < n; ++i) {
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     const double dx = x[3 * i] - xb[3 * i], dy = x[3 * i + 1] - xb[3 * i + 1], dz = x[3 * i + 2] - xb[3 * i + 2];
     beyond |= static_cast<long>(dx * dx + dy * dy + dz * dz > limit2);
   }

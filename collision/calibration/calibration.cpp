@@ -147,6 +147,7 @@ std::vector<std::vector<double>> grid_starts(const LeastSquaresProblem& problem,
   std::sort(minima.begin(), minima.end(), [&](auto a, auto b) { return grid[a].chi2 < grid[b].chi2; });
   if (minima.size() > static_cast<std::size_t>(o.max_local_fits)) minima.resize(o.max_local_fits);
   std::vector<std::vector<double>> starts;
+  starts.reserve(minima.size());
   for (auto g : minima) starts.push_back(grid[g].x);
   return starts;
 }

@@ -32,6 +32,7 @@ namespace {
 
 std::vector<double> check_angles(const DtSearchOptions& o) {
   std::vector<double> a;
+  a.reserve(static_cast<std::size_t>(std::max(0, o.angles)));
   for (int i = 0; i < o.angles; ++i)
     a.push_back(o.angles == 1 ? o.min_angle_deg
                               : o.min_angle_deg + (o.max_angle_deg - o.min_angle_deg) * i / (o.angles - 1.0));

@@ -1,6 +1,7 @@
 // Reading and checking measured restitution data (restitution_data.hpp).
 #include "collision/calibration/restitution_data.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -133,7 +134,7 @@ void validate(const RestitutionData& d) {
       const std::string at = " (row " + std::to_string(i + 1) + ")";
       require_in(col + at, c.value[i], is_beta ? -1.0 : 0.0, 1.0, false, is_beta ? "[-1, 1]" : "[0, 1]");
       if (errors && !(std::isfinite(c.error[i]) && c.error[i] > 0))
-        throw ParameterError(col + "_err" + at, c.error[i], "finite, > 0 (one standard deviation)");
+        throw ParameterError(fmt::format("{}_err{}", col, at), c.error[i], "finite, > 0 (one standard deviation)");
     }
   }
 }

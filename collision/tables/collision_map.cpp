@@ -149,6 +149,7 @@ PhaseSeries verlet_series(const contact::LsdParameters& law, ContactKind kind, c
     if (nodes[p].branch == nodes[p + 1].branch) open.emplace_back(p, p + 1);
   while (!open.empty() && nodes.size() < static_cast<std::size_t>(grid.max_phase_nodes)) {
     std::vector<double> mids;
+    mids.reserve(open.size());
     for (const auto& [a, b] : open) mids.push_back(0.5 * (nodes[a].phase + nodes[b].phase));
     const PhaseNodes mid = solve_phase_nodes(setup, verlet, angles, mids);
     std::vector<std::pair<std::size_t, std::size_t>> next;

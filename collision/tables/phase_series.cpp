@@ -54,6 +54,7 @@ PhaseBranches verlet_phase_branches(const ImpactSetup& setup, const IntegratorSe
     return solve_impact(setup, is).steps;
   };
   std::vector<double> p;
+  p.reserve(static_cast<std::size_t>(samples) + 1);
   for (int s = 0; s < samples; ++s) p.push_back(static_cast<double>(s) / samples);
   p.push_back(1.0 - std::ldexp(1.0, -40));
   PhaseBranches b;

@@ -1,6 +1,7 @@
 // `stickslip calibrate` as a user runs it: the shipped example, its outputs, every refused input of
 // the interface (exit 2, the parameter named, nothing written), and the fitted law.json run as is by
 // `stickslip bed`.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -148,7 +149,7 @@ TEST(CalibrateCli, UnitsBeyondTheRangeTheContactCanBeIntegratedInAreRefused) {
            {"--mass", "1e300", "1e+300"}}) {
     const auto r = run_stickslip(with_units({option, value}, "cal"), w);
     EXPECT_EQ(r.exit_code, 2) << option << " " << value << ": " << r.err;
-    EXPECT_NE(r.err.find("parameter " + option + " = " + shown + " is out of range; allowed: [1e-100, 1e100]"),
+    EXPECT_NE(r.err.find(fmt::format("parameter {} = {} is out of range; allowed: [1e-100, 1e100]", option, shown)),
               std::string::npos)
         << r.err;
     EXPECT_FALSE(fs::exists(w / "cal"));

@@ -60,7 +60,7 @@ Table read_table(const fs::path& file) {
     return cells;
   };
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("#", 0) == 0) t.comments.push_back(line);
+    if (line.rfind('#', 0) == 0) t.comments.push_back(line);
     else if (t.header.empty()) t.header = split(line);
     else t.rows.push_back(split(line));
   }

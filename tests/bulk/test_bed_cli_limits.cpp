@@ -240,7 +240,7 @@ TEST(BedCliLimits, AFailedRunLeavesNoLockBehind) {
 TEST(BedCliLimits, OutputPathsThroughAFileAreRefusedAndAMissingDeckFolderIsMade) {
   const fs::path w = fresh_test_dir();
   std::ofstream(w / "FILE") << "x";
-  for (const std::vector<std::string> args :
+  for (const std::vector<std::string>& args :
        {std::vector<std::string>{"sweep", "--scene", kScene, "--vary", "law.mu=0.1,0.2", "--out", "FILE/sw", "--quiet"},
         std::vector<std::string>{"precision", "--out", "FILE/sub", "--no-plots"},
         std::vector<std::string>{"bed", "--scene", kScene, "--export-lammps", "FILE/in.bed"}}) {
@@ -286,7 +286,7 @@ TEST(BedCliLimits, ANewlineInAnArgumentStaysInsideTheCommandHeader) {
     std::istringstream in(stickslip::testing::slurp(w / out / csv));
     std::string line;
     bool command = false;
-    while (std::getline(in, line) && line.rfind("#", 0) == 0) command = command || contains(line, "$'run\\nx'");
+    while (std::getline(in, line) && line.rfind('#', 0) == 0) command = command || contains(line, "$'run\\nx'");
     EXPECT_TRUE(command) << csv;
     EXPECT_EQ(line.find('#'), std::string::npos) << csv;             // the column line
     EXPECT_TRUE(contains(line, ",") && !contains(line, "x'")) << csv << ": " << line;

@@ -52,7 +52,7 @@ std::string frame_text(const json& plan, long step, double time, const std::vect
 }
 
 fs::path write_dump(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("stickslip_test_lammps_" + name + ".dump");
+  fs::path p = fs::temp_directory_path() / ("stickslip_test_lammps_" + name + ".dump");
   std::ofstream(p) << text;
   return p;
 }

@@ -240,7 +240,7 @@ TEST(Calibration, ResidualScaledIntervalsCoverAtStudentRates) { expect_nominal_c
 
 TEST(Calibration, RefusesInconsistentOptionsByName) {
   const auto d = synthetic(Truth{}, 0.01, nullptr, true, true);
-  const auto refused = [&](CalibrationOptions o, const std::string& name) {
+  const auto refused = [&](const CalibrationOptions& o, const std::string& name) {
     try {
       validate(d, o);
       ADD_FAILURE() << "accepted; expected a refusal naming " << name;
