@@ -57,9 +57,11 @@ void require_path(const char* option, const std::optional<std::string>& value) {
 bulk::Bed restart_checkpoint(const std::string& dir) {
   namespace fs = std::filesystem;
   if (!fs::exists(fs::path(dir) / "checkpoint.bin") && fs::is_regular_file(fs::path(dir) / "summary.json"))
-    throw contact::ParameterError("--restart", dir,
-                                  "a run directory with a checkpoint: " + dir + " holds a finished run that kept no "
-                                  "checkpoint.bin (its summary.json stands; a run keeps it with --keep checkpoint)");
+    throw contact::ParameterError(
+        "--restart", dir,
+        "a run directory with a checkpoint: " + dir +
+            " holds a finished run that kept no "
+            "checkpoint.bin (its summary.json stands; a run keeps it with --keep checkpoint)");
   return bulk::read_checkpoint(dir);
 }
 
@@ -89,8 +91,8 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
                                   "only --set engine=... at the end of a stage)");
   if (o.export_lammps) {
     for (const std::string& f : {*o.export_lammps, *o.export_lammps + ".data"})
-      if (fs::is_directory(f)) throw contact::ParameterError("--export-lammps", *o.export_lammps,
-                                                             "a file path (" + f + " is a directory)");
+      if (fs::is_directory(f))
+        throw contact::ParameterError("--export-lammps", *o.export_lammps, "a file path (" + f + " is a directory)");
     require_creatable_directory("--export-lammps", fs::path(*o.export_lammps).parent_path(), *o.export_lammps);
   }
   // Everything is validated, and the output directory locked, before any computation.
@@ -138,10 +140,10 @@ int run_bed(const Provenance& inv, const BedOptions& o) {
   ProgressBar bar;
   bool completed = false;
   try {
-    completed = run_in_directory(bed, run_dir, info, same_run,
-                                 o.quiet ? std::function<void(const Progress&)>{}
-                                         : std::function<void(const Progress&)>(bar),
-                                 o.stop_at.value_or(0.0), !o.no_plots, 0.0, keep);
+    completed =
+        run_in_directory(bed, run_dir, info, same_run,
+                         o.quiet ? std::function<void(const Progress&)>{} : std::function<void(const Progress&)>(bar),
+                         o.stop_at.value_or(0.0), !o.no_plots, 0.0, keep);
   } catch (const BlowUp&) {
     if (!o.quiet && bar.tty) std::fprintf(stderr, "\n");
     throw;

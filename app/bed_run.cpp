@@ -53,9 +53,12 @@ bulk::KeptFiles parse_keep(const std::optional<std::string>& text, const bulk::K
   std::string item;
   bool any = false;
   while (std::getline(list, item, ',')) {
-    if (item == "contacts") keep.contacts = true;
-    else if (item == "checkpoint") keep.checkpoint = true;
-    else throw contact::ParameterError("--keep", *text, "a comma list of contacts, checkpoint (or none)");
+    if (item == "contacts")
+      keep.contacts = true;
+    else if (item == "checkpoint")
+      keep.checkpoint = true;
+    else
+      throw contact::ParameterError("--keep", *text, "a comma list of contacts, checkpoint (or none)");
     any = true;
   }
   if (!any || text->back() == ',')
@@ -97,9 +100,9 @@ bool run_in_directory(bulk::Bed& bed, const bulk::RunDirectory& dir, bulk::RunIn
     char kept[64];
     std::snprintf(kept, sizeof kept, "%.9g", last_checkpoint);
     throw bulk::BlowUp(std::string(e.what()) +
-                       (last_checkpoint >= 0 ? "; the last good checkpoint (t = " + std::string(kept) + ") is kept in " +
-                                                   dir.path()
-                                             : "; no checkpoint was written (set checkpoint_interval to keep one)"));
+                       (last_checkpoint >= 0
+                            ? "; the last good checkpoint (t = " + std::string(kept) + ") is kept in " + dir.path()
+                            : "; no checkpoint was written (set checkpoint_interval to keep one)"));
   }
   info.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   if (!completed) {

@@ -41,7 +41,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
 double parse_number(const std::string& option, const std::string& text) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size()) throw ParameterError(option, text.empty() ? "\"\"" : text, "a number");
+  if (text.empty() || end != text.c_str() + text.size())
+    throw ParameterError(option, text.empty() ? "\"\"" : text, "a number");
   require_representable(option, text, v);
   return v;
 }
@@ -105,13 +106,14 @@ fs::path output_directory(const std::string& out) {
     ancestor = ancestor.parent_path();
   if (!fs::exists(ancestor, ec)) ancestor = ".";
   if (!fs::is_directory(ancestor, ec)) throw ParameterError("--out", out, "a path whose existing part is a directory");
-  if (::access(ancestor.c_str(), W_OK | X_OK) != 0) throw ParameterError("--out", out, "a directory in a writable directory");
+  if (::access(ancestor.c_str(), W_OK | X_OK) != 0)
+    throw ParameterError("--out", out, "a directory in a writable directory");
   return dir;
 }
 
 void print_summary(const CalibrationResult& r, const fs::path& dir) {
-  fmt::print("stickslip calibrate: {}, {} end rule, chi2/dof = {:.4g} ({} dof){}\n", contact::to_string(r.options.contact),
-             contact::to_string(r.law.end_rule), r.lsd.chi2_per_dof, r.lsd.dof,
+  fmt::print("stickslip calibrate: {}, {} end rule, chi2/dof = {:.4g} ({} dof){}\n",
+             contact::to_string(r.options.contact), contact::to_string(r.law.end_rule), r.lsd.chi2_per_dof, r.lsd.dof,
              r.errors_from_residuals ? ", errors estimated from the residuals" : "");
   for (const auto& p : r.lsd.parameters)
     fmt::print("  {:<14} {:.6g} +- {:.2g}{}\n", p.name, p.value, p.stderr_, p.at_bound ? "  (at a bound)" : "");
@@ -130,7 +132,8 @@ void print_summary(const CalibrationResult& r, const fs::path& dir) {
 Subcommand add_calibrate(CLI::App& app) {
   auto* cmd = app.add_subcommand("calibrate", "fit LSD parameters to measured restitution against impact angle");
   auto o = std::make_shared<CalibrateOptions>();
-  cmd->add_option("--data", o->data, "CSV: # comments, header angle[,beta][,e_t][,e_n] with optional *_err")->required();
+  cmd->add_option("--data", o->data, "CSV: # comments, header angle[,beta][,e_t][,e_n] with optional *_err")
+      ->required();
   cmd->add_option("--contact", o->contact, "wall | pair")->capture_default_str();
   cmd->add_option("--fit", o->fit, "fitted parameters: comma list of kappa, mu, gamma_t_ratio, e_n")->required();
   cmd->add_option("--fix", o->fix, "fixed parameters: NAME=VALUE,... (gamma_t_ratio defaults to 0)");
@@ -138,10 +141,12 @@ Subcommand add_calibrate(CLI::App& app) {
   cmd->add_option("--end", o->end, "contact-end rule: overlap | force | both")->capture_default_str();
   cmd->add_option("--dt-tolerance", o->dt_tolerance, "time step: |beta - beta_ref|, |e_n - e_n,ref| allowed")
       ->capture_default_str();
-  cmd->add_option("--max-steps-per-tc", o->max_steps_per_tc, "time step: finest N = t_c/dt tried")->capture_default_str();
+  cmd->add_option("--max-steps-per-tc", o->max_steps_per_tc, "time step: finest N = t_c/dt tried")
+      ->capture_default_str();
   cmd->add_option("--kn", o->k_n, "k_n of law.json and the LAMMPS lines")->capture_default_str();
   cmd->add_option("--mass", o->mass, "particle mass m of law.json and the LAMMPS lines")->capture_default_str();
-  cmd->add_option("--diameter", o->diameter, "particle diameter d of law.json and the LAMMPS lines")->capture_default_str();
+  cmd->add_option("--diameter", o->diameter, "particle diameter d of law.json and the LAMMPS lines")
+      ->capture_default_str();
   cmd->add_option("--grid", o->grid, "global start: grid points over the fitted parameters")->capture_default_str();
   cmd->add_option("--starts", o->starts, "local fits from the best grid minima")->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->required();
@@ -164,9 +169,10 @@ int run_calibrate(const Provenance& inv, const CalibrateOptions& o) {
     files::write_file_atomic(staged / "law.json", out.law.dump(2) + "\n");
     files::write_file_atomic(staged / "lammps.in", out.lammps);
     if (!o.no_plots)
-      run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_calibration.py",
-                      {(staged / "fit.csv").string(), (staged / "calibration.json").string(), (staged / "fit.png").string()},
-                      "stickslip calibrate");
+      run_plot_script(
+          STICKSLIP_SCRIPTS_DIR "/plot_calibration.py",
+          {(staged / "fit.csv").string(), (staged / "calibration.json").string(), (staged / "fit.png").string()},
+          "stickslip calibrate");
     files::commit_directory(staged, dir);
   } catch (...) {
     std::error_code ec;

@@ -32,7 +32,8 @@ void require_scale(const char* option, double v) {
 }
 
 RestitutionData data_of(const CalibrateRequest& r) {
-  if (r.data && !r.data_file.empty()) throw ParameterError("--data", r.data_file, "either a file or the measurements, not both");
+  if (r.data && !r.data_file.empty())
+    throw ParameterError("--data", r.data_file, "either a file or the measurements, not both");
   if (r.data) {
     validate(*r.data);
     return *r.data;
@@ -52,7 +53,8 @@ CalibrationOptions resolve(const CalibrateRequest& r, const RestitutionData& dat
       throw ParameterError("--fix " + name, ParameterError::format(value), "each parameter once");
     c.fixed[static_cast<std::size_t>(p)] = value;
   }
-  for (const auto& [name, b] : r.bounds) c.bounds[static_cast<std::size_t>(lsd_parameter_from_string(name, "--bounds"))] = b;
+  for (const auto& [name, b] : r.bounds)
+    c.bounds[static_cast<std::size_t>(lsd_parameter_from_string(name, "--bounds"))] = b;
   c.grid_points = r.grid;
   c.max_local_fits = r.starts;
   DtSearchOptions dt;
@@ -83,9 +85,18 @@ std::string fit_csv_text(const CalibrationResult& r, const FitCurve& curve, cons
       {"beta", [](csv::Buffer& b, const Row& w) { general(b, w.lsd.beta, 10); }},
       {"e_t", [](csv::Buffer& b, const Row& w) { general(b, w.lsd.e_t, 10); }},
       {"regime", [](csv::Buffer& b, const Row& w) { csv::text(b, to_string(w.lsd.regime)); }},
-      {"walton_e_n", [](csv::Buffer& b, const Row& w) { if (w.walton) general(b, w.walton->e_n, 10); }},
-      {"walton_beta", [](csv::Buffer& b, const Row& w) { if (w.walton) general(b, w.walton->beta, 10); }},
-      {"walton_e_t", [](csv::Buffer& b, const Row& w) { if (w.walton) general(b, w.walton->e_t, 10); }},
+      {"walton_e_n",
+       [](csv::Buffer& b, const Row& w) {
+         if (w.walton) general(b, w.walton->e_n, 10);
+       }},
+      {"walton_beta",
+       [](csv::Buffer& b, const Row& w) {
+         if (w.walton) general(b, w.walton->beta, 10);
+       }},
+      {"walton_e_t",
+       [](csv::Buffer& b, const Row& w) {
+         if (w.walton) general(b, w.walton->e_t, 10);
+       }},
   };
   csv::Buffer o;
   auto out = std::back_inserter(o);
@@ -127,8 +138,11 @@ nlohmann::json end_rule_comparison(const std::vector<CalibrationResult>& results
     const auto& x = i == best ? chosen : results[i];
     nlohmann::json params = nlohmann::json::object();
     for (const auto& p : x.lsd.parameters) params[p.name] = p.value;
-    cmp.push_back({{"end_rule", contact::to_string(x.law.end_rule)}, {"chi2", x.lsd.chi2},
-                   {"chi2_per_dof", x.lsd.chi2_per_dof}, {"parameters", params}, {"chosen", i == best}});
+    cmp.push_back({{"end_rule", contact::to_string(x.law.end_rule)},
+                   {"chi2", x.lsd.chi2},
+                   {"chi2_per_dof", x.lsd.chi2_per_dof},
+                   {"parameters", params},
+                   {"chosen", i == best}});
   }
   return cmp;
 }

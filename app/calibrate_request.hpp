@@ -15,11 +15,11 @@
 namespace stickslip::app {
 
 struct CalibrateRequest {
-  std::string data_file;                            // --data; empty: `data` below
-  std::optional<collision::RestitutionData> data;   // the measurements given in memory (Python's arrays)
-  std::string contact = "wall", end = "overlap";    // --contact; --end overlap | force | both
-  std::vector<std::string> fit;                     // --fit: parameter names
-  std::vector<std::pair<std::string, double>> fix;  // --fix NAME=VALUE
+  std::string data_file;                                          // --data; empty: `data` below
+  std::optional<collision::RestitutionData> data;                 // the measurements given in memory (Python's arrays)
+  std::string contact = "wall", end = "overlap";                  // --contact; --end overlap | force | both
+  std::vector<std::string> fit;                                   // --fit: parameter names
+  std::vector<std::pair<std::string, double>> fix;                // --fix NAME=VALUE
   std::vector<std::pair<std::string, collision::Bounds>> bounds;  // --bounds NAME=LOWER:UPPER
   double dt_tolerance = 0.01, max_steps_per_tc = 1e4, k_n = 1e8, mass = 1.0, diameter = 1.0;
   int grid = 400, starts = 8;

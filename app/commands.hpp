@@ -43,19 +43,19 @@ int run_default(const Provenance& inv);
 // An option not given is empty; a given one is checked as given (an empty path, --time 0 or NaN
 // are refused by name, not taken for "not given").
 struct BedOptions {
-  std::optional<std::string> scene_file;     // --scene
-  std::optional<std::string> out_dir;        // --out (default bed_out, or the restart directory)
-  std::optional<double> time;                // --time: total simulated time of the stage plan
-  std::vector<std::string> settings;         // --set key=value
-  std::optional<std::string> restart_dir;    // --restart DIR
-  std::optional<double> stop_at;             // --stop-at T: checkpoint and stop at simulated time T
-  std::optional<std::string> export_lammps;  // --export-lammps FILE
+  std::optional<std::string> scene_file;        // --scene
+  std::optional<std::string> out_dir;           // --out (default bed_out, or the restart directory)
+  std::optional<double> time;                   // --time: total simulated time of the stage plan
+  std::vector<std::string> settings;            // --set key=value
+  std::optional<std::string> restart_dir;       // --restart DIR
+  std::optional<double> stop_at;                // --stop-at T: checkpoint and stop at simulated time T
+  std::optional<std::string> export_lammps;     // --export-lammps FILE
   std::optional<double> lammps_contact_window;  // --lammps-contact-window T (simulated time)
   std::optional<double> lammps_dump_limit_gb;   // --lammps-dump-limit GB
   bool no_plots = false;
   bool quiet = false;
-  bool force = false;                        // --force: replace an existing --out directory of another run
-  std::optional<std::string> keep;           // --keep contacts,checkpoint | none (default: both)
+  bool force = false;               // --force: replace an existing --out directory of another run
+  std::optional<std::string> keep;  // --keep contacts,checkpoint | none (default: both)
 };
 Subcommand add_bed(CLI::App& app);
 int run_bed(const Provenance& inv, const BedOptions& options);
@@ -63,9 +63,9 @@ int run_bed(const Provenance& inv, const BedOptions& options);
 // `stickslip analyze --lammps`: a LAMMPS run of an exported deck read back into the outputs of
 // `stickslip bed` (analyze_command.cpp; bulk/io/lammps.hpp).
 struct AnalyzeOptions {
-  std::string lammps;                    // --lammps DECK_OR_DIR
-  std::optional<std::string> scene_file; // --scene (default: the deck's own)
-  std::string out_dir;                   // --out
+  std::string lammps;                     // --lammps DECK_OR_DIR
+  std::optional<std::string> scene_file;  // --scene (default: the deck's own)
+  std::string out_dir;                    // --out
   bool no_plots = false;
   bool force = false;
 };

@@ -32,7 +32,8 @@ Subcommand add_impact(CLI::App& app) {
   auto* impact = app.add_subcommand("impact", "one binary impact; prints a JSON object");
   auto o = std::make_shared<ImpactRequest>();
   add_law_options(impact, *o);
-  impact->add_option("--angle", o->setup.angle_deg, "impact angle gamma in degrees, 0 = head-on")->capture_default_str();
+  impact->add_option("--angle", o->setup.angle_deg, "impact angle gamma in degrees, 0 = head-on")
+      ->capture_default_str();
   impact->add_option("--contact", o->contact, "pair | wall")->capture_default_str();
   impact->add_option("--speed", o->setup.speed, "pre-collision contact-point speed |G|")->capture_default_str();
   impact->add_option("--integrator", o->integrator, "reference | cvode | cvode-adams | cvode-bdf | verlet")
@@ -53,10 +54,12 @@ int run_impact(const Provenance& inv, const ImpactRequest& request) {
 
 int run_default(const Provenance& inv) {
   using namespace collision;
-  fmt::print("# stickslip {} — default job: one pair impact per row, reference integrator (exact to ~1e-12)\n", inv.version);
+  fmt::print("# stickslip {} — default job: one pair impact per row, reference integrator (exact to ~1e-12)\n",
+             inv.version);
   fmt::print("# command: {}\n", inv.command_line);
   fmt::print("# mu = 0.5, e_n target = 0.95, overlap end rule, gamma_t = 0, solid spheres, frozen normal\n");
-  fmt::print("# {:>8} {:>9} {:>10} {:>10} {:>10} {:>8}  {}\n", "kappa", "angle", "e_n", "beta", "walton", "slide", "regime");
+  fmt::print("# {:>8} {:>9} {:>10} {:>10} {:>10} {:>8}  {}\n", "kappa", "angle", "e_n", "beta", "walton", "slide",
+             "regime");
   for (double kappa : {2.0 / 7.0, 0.75}) {
     for (double angle : {1.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 89.0}) {
       ImpactSetup s;
@@ -73,8 +76,9 @@ int run_default(const Provenance& inv) {
                  r.sliding_fraction, to_string(r.regime));
     }
   }
-  fmt::print("# next: stickslip impact --help | stickslip table --paper --out beta.csv | "
-              "stickslip bed --out runs/paper (the paper's vibrated bed, ~30 s) | stickslip precision\n");
+  fmt::print(
+      "# next: stickslip impact --help | stickslip table --paper --out beta.csv | "
+      "stickslip bed --out runs/paper (the paper's vibrated bed, ~30 s) | stickslip precision\n");
   return 0;
 }
 

@@ -14,13 +14,13 @@
 namespace stickslip::app {
 
 struct ImpactRequest {
-  contact::LsdParameters law;          // kappa, mu, e_n, gamma_t_ratio, k_n as given
-  std::string end_rule = "overlap";    // overlap | force
-  std::optional<double> gamma_n;       // given: the LAMMPS convention (overrides e_n), whatever its value
+  contact::LsdParameters law;        // kappa, mu, e_n, gamma_t_ratio, k_n as given
+  std::string end_rule = "overlap";  // overlap | force
+  std::optional<double> gamma_n;     // given: the LAMMPS convention (overrides e_n), whatever its value
   std::string contact = "pair", integrator = "reference";
-  collision::ImpactSetup setup;        // angle_deg, speed
+  collision::ImpactSetup setup;            // angle_deg, speed
   collision::IntegratorSettings settings;  // steps_per_tc, phase, rtol
-  std::vector<double> spin_i, spin_j;  // empty, or 3 numbers
+  std::vector<double> spin_i, spin_j;      // empty, or 3 numbers
 };
 
 // The solver's inputs; throws ParameterError naming the first bad option.

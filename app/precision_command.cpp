@@ -157,7 +157,8 @@ int run_precision(const Provenance& inv, const std::string& out_dir, bool plot) 
   fmt::print(stderr, "precision: wrote {}\n", csv_path.string());
   if (plot) {
     const auto png = std::filesystem::path(out_dir) / "precision.png";
-    run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_precision.py", {csv_path.string(), png.string()}, "stickslip precision");
+    run_plot_script(STICKSLIP_SCRIPTS_DIR "/plot_precision.py", {csv_path.string(), png.string()},
+                    "stickslip precision");
   }
   return 0;
 }

@@ -53,7 +53,8 @@ VaryList parse_vary(const std::string& text) {
   VaryList v{text.substr(0, eq), {}};
   std::stringstream list(text.substr(eq + 1));
   for (std::string item; std::getline(list, item, ',');) {
-    if (item.empty()) throw ParameterError("--vary " + v.key, text.substr(eq + 1), "a list of values without empty entries");
+    if (item.empty())
+      throw ParameterError("--vary " + v.key, text.substr(eq + 1), "a list of values without empty entries");
     v.values.push_back(item);
   }
   if (v.values.empty() || text.back() == ',')
@@ -141,11 +142,28 @@ json summary_scalars(const json& summary) {
 // The main observables first, then every other key in summary.json's (alphabetical) order, so
 // that keys added to summary.json later appear by themselves.
 std::vector<std::string> summary_columns(const std::vector<json>& rows) {
-  static const std::vector<std::string> first{
-      "K", "K_stderr", "K_number_weighted", "K_number_weighted_stderr", "gross_sliding_fraction",
-      "stick_slip_fraction", "sticking_fraction", "theta_q1", "theta_q2", "theta_q3", "T_o_fit", "T_o_fit_stderr",
-      "U0_sq_over_T_o_fit", "T_o_eq6", "T_o_eq7", "T_o_eq8", "Nd2_one_minus_en2", "median_pair_beta", "collisions",
-      "events", "wall_seconds", "engine"};
+  static const std::vector<std::string> first{"K",
+                                              "K_stderr",
+                                              "K_number_weighted",
+                                              "K_number_weighted_stderr",
+                                              "gross_sliding_fraction",
+                                              "stick_slip_fraction",
+                                              "sticking_fraction",
+                                              "theta_q1",
+                                              "theta_q2",
+                                              "theta_q3",
+                                              "T_o_fit",
+                                              "T_o_fit_stderr",
+                                              "U0_sq_over_T_o_fit",
+                                              "T_o_eq6",
+                                              "T_o_eq7",
+                                              "T_o_eq8",
+                                              "Nd2_one_minus_en2",
+                                              "median_pair_beta",
+                                              "collisions",
+                                              "events",
+                                              "wall_seconds",
+                                              "engine"};
   std::set<std::string> present;
   std::vector<std::string> rest;
   for (const auto& r : rows)
@@ -348,13 +366,15 @@ json sweep_record(const Provenance& provenance, const std::optional<std::string>
   j["scene_file"] = scene_file ? json(relative_to_repository(*scene_file)) : json(nullptr);
   j["settings"] = settings;
   j["base_scene"] = base_scene;  // the scene file with the --set overrides: a restart needs nothing else
-  j["keep"] = keep_text(keep);    // what a finished point keeps besides its summary (--keep)
+  j["keep"] = keep_text(keep);   // what a finished point keeps besides its summary (--keep)
   j["vary"] = json::array();
   for (const auto& v : vary) j["vary"].push_back({{"key", v.key}, {"values", v.values}});
   j["points"] = json::array();
-  for (const auto& p : points) j["points"].push_back({{"id", p.id}, {"dir", "points/" + p.id}, {"settings", p.settings}});
-  j["notes"] = {"points are the cartesian product of the vary lists over base_scene, the first varying slowest; each "
-                "points/<id> is a `stickslip bed` run directory; sweep.csv has one row per point"};
+  for (const auto& p : points)
+    j["points"].push_back({{"id", p.id}, {"dir", "points/" + p.id}, {"settings", p.settings}});
+  j["notes"] = {
+      "points are the cartesian product of the vary lists over base_scene, the first varying slowest; each "
+      "points/<id> is a `stickslip bed` run directory; sweep.csv has one row per point"};
   return j;
 }
 
@@ -415,8 +435,8 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
       // A sweep.json without "keep" was made before --keep, when every point kept both files.
       keep = parse_keep(record.value("keep", std::string("contacts,checkpoint")), keep);
     } catch (const std::exception& e) {
-      throw ParameterError("--restart", *o.restart_dir, "a sweep directory with a readable sweep.json (" +
-                                                            std::string(e.what()) + ")");
+      throw ParameterError("--restart", *o.restart_dir,
+                           "a sweep directory with a readable sweep.json (" + std::string(e.what()) + ")");
     }
   } else {
     if (!o.out_dir || o.out_dir->empty()) throw ParameterError("--out", "\"\"", "a directory for the sweep");
@@ -451,14 +471,16 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
       bulk::claim_output_directory("--out", dir.string(), lock, "a running stickslip sweep");
       if (!o.restart_dir && fs::exists(dir)) {
         if (!o.force)
-          throw ParameterError("--out", dir.string(), "a new directory: it exists; pass --force to replace it or "
-                                                      "--restart to continue the sweep in it");
+          throw ParameterError("--out", dir.string(),
+                               "a new directory: it exists; pass --force to replace it or "
+                               "--restart to continue the sweep in it");
         fs::remove_all(dir);
       }
       fs::create_directories(dir / "points");
       if (!o.restart_dir)
-        files::write_file_atomic(dir / "sweep.json",
-                                 sweep_record(provenance, scene_file, settings, base_scene, vary, points, keep).dump(2) + "\n");
+        files::write_file_atomic(
+            dir / "sweep.json",
+            sweep_record(provenance, scene_file, settings, base_scene, vary, points, keep).dump(2) + "\n");
     } catch (const ParameterError& e) {
       setup = 2;
       setup_error = std::string("stickslip: error: ") + e.what() + "\n";
@@ -487,8 +509,9 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
                                                  std::to_string(ranks.size()) + "]"
                                            : "stickslip sweep";
   if (!o.quiet)
-    std::fprintf(stderr, "%s: %zu of %zu points here, %d at a time, in %s (interrupted? continue with: stickslip "
-                         "sweep --restart %s)\n",
+    std::fprintf(stderr,
+                 "%s: %zu of %zu points here, %d at a time, in %s (interrupted? continue with: stickslip "
+                 "sweep --restart %s)\n",
                  who.c_str(), mine.size(), points.size(), threads, dir.c_str(), dir.c_str());
   SweepProgress progress(who, mine.size(), o.quiet);
   std::vector<Outcome> outcomes(points.size());
@@ -512,9 +535,11 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
 
   // Rows gathered on rank 0, which alone writes sweep.csv and the plots.
   json here = json::array();
-  for (std::size_t i : mine) here.push_back({{"index", i}, {"summary", outcomes[i].summary}, {"error", outcomes[i].error}});
+  for (std::size_t i : mine)
+    here.push_back({{"index", i}, {"summary", outcomes[i].summary}, {"error", outcomes[i].error}});
   const std::vector<std::string> parts = ranks.gather_on_root(here.dump());
-  if (!ranks.root()) return std::none_of(mine.begin(), mine.end(), [&](std::size_t i) { return !outcomes[i].error.empty(); }) ? 0 : 1;
+  if (!ranks.root())
+    return std::none_of(mine.begin(), mine.end(), [&](std::size_t i) { return !outcomes[i].error.empty(); }) ? 0 : 1;
   for (const auto& part : parts)
     for (const auto& r : json::parse(part)) {
       const std::size_t i = r.at("index").get<std::size_t>();
@@ -540,23 +565,28 @@ int run_sweep_on(const SweepRanks& ranks, const Provenance& inv, const SweepOpti
 }  // namespace
 
 Subcommand add_sweep(CLI::App& app) {
-  auto* sweep = app.add_subcommand(
-      "sweep", "many `bed` runs: the cartesian product of --vary lists over a scene; DIR/points/<id>/ each, "
-               "DIR/sweep.csv (one row per point), DIR/sweep.json and PNG plots (README \"Sweeps\")");
+  auto* sweep =
+      app.add_subcommand("sweep",
+                         "many `bed` runs: the cartesian product of --vary lists over a scene; DIR/points/<id>/ each, "
+                         "DIR/sweep.csv (one row per point), DIR/sweep.json and PNG plots (README \"Sweeps\")");
   auto o = std::make_shared<SweepOptions>();
   sweep->add_option("--scene", o->scene_file, "base scene file (JSON); default: the built-in paper scene");
-  sweep->add_option("--vary", o->vary, "a varied scene key and its values: key=v1,v2,... (repeatable; the first "
-                                       "varies slowest)");
+  sweep->add_option("--vary", o->vary,
+                    "a varied scene key and its values: key=v1,v2,... (repeatable; the first "
+                    "varies slowest)");
   sweep->add_option("--set", o->settings, "override a scene key for every point: key=value (as `bed --set`)");
   sweep->add_option("--out", o->out_dir, "the sweep's directory (must not exist, unless --force)");
-  sweep->add_option("--jobs", o->jobs, "points run at once in this process (default: all cores, shared by the MPI "
-                                       "ranks of a machine)");
-  sweep->add_option("--restart", o->restart_dir, "continue the interrupted sweep in DIR (finished points kept, "
-                                                 "the others resumed from their checkpoints)");
-  sweep->add_option("--keep", o->keep, "what a finished point keeps besides summary.json, profiles.csv and "
-                                        "beta_table.csv: a comma list of contacts (contacts.csv), checkpoint "
-                                        "(checkpoint.bin), or none (default: none; a running point checkpoints "
-                                        "all the same, for --restart)");
+  sweep->add_option("--jobs", o->jobs,
+                    "points run at once in this process (default: all cores, shared by the MPI "
+                    "ranks of a machine)");
+  sweep->add_option("--restart", o->restart_dir,
+                    "continue the interrupted sweep in DIR (finished points kept, "
+                    "the others resumed from their checkpoints)");
+  sweep->add_option("--keep", o->keep,
+                    "what a finished point keeps besides summary.json, profiles.csv and "
+                    "beta_table.csv: a comma list of contacts (contacts.csv), checkpoint "
+                    "(checkpoint.bin), or none (default: none; a running point checkpoints "
+                    "all the same, for --restart)");
   sweep->add_flag("--no-plots,--no-plot", o->no_plots, "no PNG plots (neither the points' nor the sweep's)");
   sweep->add_flag("--quiet", o->quiet, "no progress on stderr");
   sweep->add_flag("--force", o->force, "replace an existing --out directory");

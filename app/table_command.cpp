@@ -18,7 +18,8 @@ Subcommand add_table(CLI::App& app) {
   auto* table = app.add_subcommand("table", "sweep a parameter grid of impacts; writes CSV");
   auto o = std::make_shared<TableRequest>();
   auto& grid = o->grid;
-  table->add_flag("--paper", o->paper, "the paper's grid (kappa, mu, e_n, angles, pair and wall); other lists override");
+  table->add_flag("--paper", o->paper,
+                  "the paper's grid (kappa, mu, e_n, angles, pair and wall); other lists override");
   table->add_option("--kappa", grid.kappa, "list of k_t/k_n");
   table->add_option("--mu", grid.mu, "list of friction coefficients");
   table->add_option("--en", grid.e_n, "list of target e_n");
@@ -60,9 +61,9 @@ int run_table(const Provenance& inv, const collision::TableGrid& grid, const std
     require_writable_file("--boundaries", boundaries_path);
     namespace fs = std::filesystem;
     std::error_code ec;
-    const bool same = fs::weakly_canonical(fs::absolute(out_path), ec) ==
-                          fs::weakly_canonical(fs::absolute(boundaries_path), ec) ||
-                      fs::equivalent(out_path, boundaries_path, ec);
+    const bool same =
+        fs::weakly_canonical(fs::absolute(out_path), ec) == fs::weakly_canonical(fs::absolute(boundaries_path), ec) ||
+        fs::equivalent(out_path, boundaries_path, ec);
     if (same) throw ParameterError("--boundaries", boundaries_path, "a file other than --out");
   }
   // Progress on stderr: a live counter on a terminal, a line per 10% otherwise.

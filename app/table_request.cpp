@@ -16,7 +16,8 @@ collision::TableGrid grid_of(const TableRequest& r) {
   }
   if (!r.angle_range.empty()) {
     if (r.angle_range.size() != 3)
-      throw ParameterError("angle_range", std::to_string(r.angle_range.size()) + " numbers", "3 numbers: start stop step");
+      throw ParameterError("angle_range", std::to_string(r.angle_range.size()) + " numbers",
+                           "3 numbers: start stop step");
     if (!r.grid.angles_deg.empty())
       throw ParameterError("angle_range", "given with angles", "either angles or angle_range, not both");
     g.angles_deg = collision::angle_range(r.angle_range[0], r.angle_range[1], r.angle_range[2]);

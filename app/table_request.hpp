@@ -10,8 +10,8 @@
 namespace stickslip::app {
 
 struct TableRequest {
-  collision::TableGrid grid;  // kappa, mu, e_n, angles_deg and the numeric settings as given
-  bool paper = false;         // the paper's grid for every list not given
+  collision::TableGrid grid;    // kappa, mu, e_n, angles_deg and the numeric settings as given
+  bool paper = false;           // the paper's grid for every list not given
   bool contacts_given = false;  // with `paper`: the contacts default to pair and wall unless given
   std::vector<std::string> rules{"overlap"}, contacts{"pair"};
   std::string integrator = "reference", distribution = "flux";

@@ -184,9 +184,8 @@ constexpr std::size_t kSingleCount = 1024;  // power of two: the index wraps wit
 constexpr std::size_t kBatchCount = 100000;
 
 void set_counters(benchmark::State& state, std::size_t per_iteration, const ContactList& l) {
-  state.counters["per_contact"] = benchmark::Counter(double(per_iteration),
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["per_contact"] = benchmark::Counter(
+      double(per_iteration), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["sliding"] = double(l.sliding) / double(l.records.size());
 }
 

@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
   }
   std::printf("median,%.4g,%.4g,%.0f,%.4g,%.4g\n", median(soft_rate), median(event_rate),
               median(event_rate) / median(soft_rate), median(collision_rate), median(event_per_s));
-  std::printf("# ratio = (simulated time per wall second, event engine) / (the same, soft DEM at t_c/100); "
-              "ratio column per round, median row: ratio of the medians\n");
+  std::printf(
+      "# ratio = (simulated time per wall second, event engine) / (the same, soft DEM at t_c/100); "
+      "ratio column per round, median row: ratio of the medians\n");
   return 0;
 }

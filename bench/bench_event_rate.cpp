@@ -42,8 +42,9 @@ int main(int argc, char** argv) {
   for (Stage& st : scene.stages) st.sample = false;
   std::printf("# bench_event_rate, code_version %s: default scene (N = %ld), event engine, %g time units unsampled\n",
               stickslip::kVersion, scene.particle_count(), scene.total_time());
-  std::printf("repeat,collisions,events,events_per_collision,crossings_per_collision,wall_s,collisions_per_s,"
-              "events_per_s\n");
+  std::printf(
+      "repeat,collisions,events,events_per_collision,crossings_per_collision,wall_s,collisions_per_s,"
+      "events_per_s\n");
   std::vector<double> collision_rate, event_rate;
   for (int r = 0; r < repeats; ++r) {
     Bed bed(scene);

@@ -49,9 +49,7 @@ inline std::string unique_suffix() {
   return fmt::format("-{}-{:08x}", static_cast<long>(::getpid()), bits() & 0xffffffffULL);
 }
 
-inline fs::path directory_of(const fs::path& p) {
-  return p.parent_path().empty() ? fs::path(".") : p.parent_path();
-}
+inline fs::path directory_of(const fs::path& p) { return p.parent_path().empty() ? fs::path(".") : p.parent_path(); }
 
 inline void write_all(int fd, std::string_view bytes, const fs::path& p) {
   std::size_t done = 0;
@@ -79,8 +77,7 @@ inline void sync_path(const fs::path& p) {
 
 // Writes `bytes` to `target` atomically and durably (see the top of this file).
 inline void write_file_atomic(const fs::path& target, std::string_view bytes) {
-  if (fs::is_directory(target))
-    throw std::runtime_error("cannot write " + target.string() + ": it is a directory");
+  if (fs::is_directory(target)) throw std::runtime_error("cannot write " + target.string() + ": it is a directory");
   const fs::path dir = detail::directory_of(target);
   const fs::path tmp = dir / fmt::format(".{}.tmp{}", target.filename().string(), detail::unique_suffix());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
@@ -167,8 +164,7 @@ inline void commit_directory(const fs::path& staged, const fs::path& target) {
     throw detail::os_error("cannot exchange " + staged.string() + " with", target, errno);
   fs::path aside = target;
   aside += ".old" + detail::unique_suffix();
-  if (std::rename(target.c_str(), aside.c_str()) != 0)
-    throw detail::os_error("cannot move aside", target, errno);
+  if (std::rename(target.c_str(), aside.c_str()) != 0) throw detail::os_error("cannot move aside", target, errno);
   if (std::rename(staged.c_str(), target.c_str()) != 0) {
     const int err = errno;
     std::rename(aside.c_str(), target.c_str());
@@ -221,7 +217,8 @@ class FileLock {
         if (err == EWOULDBLOCK) return false;
         throw detail::os_error("cannot lock", path, err);
       }
-      struct stat held{}, now{};
+      struct stat held {
+      }, now{};
       if (::fstat(fd_, &held) == 0 && ::stat(path.c_str(), &now) == 0 && held.st_dev == now.st_dev &&
           held.st_ino == now.st_ino) {
         path_ = path;
@@ -265,8 +262,8 @@ class FileLock {
 class StagedFile {
  public:
   StagedFile(const fs::path& target, std::string_view bytes)
-      : target_(target), temp_(detail::directory_of(target) / ("." + target.filename().string() + ".tmp" +
-                                                              detail::unique_suffix())) {
+      : target_(target),
+        temp_(detail::directory_of(target) / ("." + target.filename().string() + ".tmp" + detail::unique_suffix())) {
     if (fs::is_directory(target)) throw std::runtime_error("cannot write " + target.string() + ": it is a directory");
     const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) throw detail::os_error("cannot write", temp_, errno);
@@ -306,7 +303,8 @@ inline void require_writable_file(const std::string& name, const fs::path& path)
   if (fs::is_directory(path, ec)) throw ParameterError(name, path.string(), "a file path (this is a directory)");
   const fs::path dir = detail::directory_of(path);
   if (!fs::is_directory(dir, ec)) throw ParameterError(name, path.string(), "a file in an existing directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0) throw ParameterError(name, path.string(), "a file in a writable directory");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw ParameterError(name, path.string(), "a file in a writable directory");
 }
 
 // Refuses, before any work is done, a directory path that create_directories could not make: one
@@ -317,7 +315,8 @@ inline void require_creatable_directory(const std::string& name, const fs::path&
   std::error_code ec;
   for (fs::path p = path; !p.empty(); p = p.parent_path()) {
     if (fs::exists(fs::symlink_status(p, ec)) && !fs::is_directory(p, ec))
-      throw ParameterError(name, shown, "a path whose directories can be made (" + p.string() + " exists and is not a directory)");
+      throw ParameterError(name, shown,
+                           "a path whose directories can be made (" + p.string() + " exists and is not a directory)");
     if (p == p.parent_path()) break;
   }
 }

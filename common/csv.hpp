@@ -35,7 +35,7 @@ namespace detail {
 // ~1.5x faster than {fmt}'s format_to for the 2.3 million numbers of a default contacts.csv.
 inline void put_number(Buffer& out, double x, std::chars_format format, int digits) {
   if (!std::isfinite(x)) return;  // an undefined value: an empty cell
-  char text[400];  // %.{digits}f of the largest double: 309 digits, the point, up to 17 decimals
+  char text[400];                 // %.{digits}f of the largest double: 309 digits, the point, up to 17 decimals
   const auto r = std::to_chars(text, text + sizeof text, x, format, digits);
   if (r.ec != std::errc()) throw std::length_error("csv: a number too long for its cell");
   out.append(text, r.ptr);
@@ -43,7 +43,9 @@ inline void put_number(Buffer& out, double x, std::chars_format format, int digi
 }  // namespace detail
 
 // printf's %.{digits}g, or an empty cell.
-inline void general(Buffer& out, double x, int digits) { detail::put_number(out, x, std::chars_format::general, digits); }
+inline void general(Buffer& out, double x, int digits) {
+  detail::put_number(out, x, std::chars_format::general, digits);
+}
 // printf's %.{digits}f, or an empty cell.
 inline void fixed(Buffer& out, double x, int digits) { detail::put_number(out, x, std::chars_format::fixed, digits); }
 // printf's %.{digits}e, or an empty cell.

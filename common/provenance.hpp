@@ -11,7 +11,8 @@
 namespace stickslip {
 
 struct Provenance {
-  std::string command_line;  // argv joined, arguments with blanks or quotes single-quoted, with control characters $'...'
+  std::string
+      command_line;  // argv joined, arguments with blanks or quotes single-quoted, with control characters $'...'
   std::string version = kVersion;
 };
 

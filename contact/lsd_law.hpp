@@ -27,7 +27,7 @@ struct ContactState {
   double overlap = 0.0;    // δ
   Vec3 relative_velocity;  // v_ij
   Vec3 omega_i;
-  Vec3 omega_j;            // zero for a wall
+  Vec3 omega_j;  // zero for a wall
 };
 
 struct ContactKinematics {
@@ -36,12 +36,12 @@ struct ContactKinematics {
 };
 
 struct ContactForce {
-  Vec3 force_on_i;        // force on j is −force_on_i
+  Vec3 force_on_i;  // force on j is −force_on_i
   Vec3 torque_on_i;
   Vec3 torque_on_j;
   double normal_force = 0.0;  // signed F_n (> 0 repulsive); the force rule clamps it to ≥ 0
   Vec3 tangential_force;
-  bool sliding = false;       // the Coulomb cap was active
+  bool sliding = false;  // the Coulomb cap was active
 };
 
 // v_n and v_s of the contact point.
@@ -63,8 +63,7 @@ inline double normal_force(const ContactCoefficients& c, double overlap, double 
 
 // LAMMPS gran/hooke/history history update: accumulate v_s dt, then drop the normal component
 // so the spring stays in the current tangent plane.
-inline void advance_tangential_history(Vec3& history, const Vec3& slip_velocity, const Vec3& normal,
-                                       double dt) {
+inline void advance_tangential_history(Vec3& history, const Vec3& slip_velocity, const Vec3& normal, double dt) {
   history += dt * slip_velocity;
   history -= dot(history, normal) * normal;
 }
@@ -111,8 +110,7 @@ struct LsdLaw {
     if constexpr (Friction) {
       advance_tangential_history(history, k.slip_velocity, s.normal, dt);
       out.tangential_force = tangential_trial_force<TangentialDamping>(c, history, k.slip_velocity);
-      out.sliding = coulomb_cap<TangentialDamping>(c, out.normal_force, k.slip_velocity, history,
-                                                   out.tangential_force);
+      out.sliding = coulomb_cap<TangentialDamping>(c, out.normal_force, k.slip_velocity, history, out.tangential_force);
       out.force_on_i += out.tangential_force;
       const Vec3 lever = cross(s.normal, out.tangential_force);
       out.torque_on_i = c.radius_i * lever;

@@ -25,24 +25,24 @@ enum class ContactKind { pair, wall };
 std::string_view to_string(EndRule r);
 std::string_view to_string(DampingInput d);
 std::string_view to_string(ContactKind k);
-EndRule end_rule_from_string(std::string_view s);          // throws ParameterError
-ContactKind contact_kind_from_string(std::string_view s);  // throws ParameterError
+EndRule end_rule_from_string(std::string_view s);            // throws ParameterError
+ContactKind contact_kind_from_string(std::string_view s);    // throws ParameterError
 DampingInput damping_input_from_string(std::string_view s);  // throws ParameterError
 
 // The one refusal type of the code base (common/parameter_error.hpp), under its old name.
 using ParameterError = stickslip::ParameterError;
 
 struct LsdParameters {
-  double k_n = 1.0e8;                 // normal stiffness [m g / d]
-  double kappa = 2.0 / 7.0;           // k_t / k_n
-  double e_n = 0.95;                  // target normal restitution (DampingInput::restitution)
-  double gamma_n = 0.0;               // normal damping per unit effective mass [1/time] (gamma_per_unit_mass)
+  double k_n = 1.0e8;        // normal stiffness [m g / d]
+  double kappa = 2.0 / 7.0;  // k_t / k_n
+  double e_n = 0.95;         // target normal restitution (DampingInput::restitution)
+  double gamma_n = 0.0;      // normal damping per unit effective mass [1/time] (gamma_per_unit_mass)
   DampingInput damping_input = DampingInput::restitution;
-  double gamma_t_ratio = 0.0;         // γ_t / γ_n
-  double mu = 0.5;                    // Coulomb friction coefficient (0 allowed)
+  double gamma_t_ratio = 0.0;  // γ_t / γ_n
+  double mu = 0.5;             // Coulomb friction coefficient (0 allowed)
   EndRule end_rule = EndRule::overlap;
-  double mass = 1.0;                  // particle mass m
-  double diameter = 1.0;              // particle diameter d
+  double mass = 1.0;      // particle mass m
+  double diameter = 1.0;  // particle diameter d
 };
 
 // Throws ParameterError for the first invalid field.
@@ -52,12 +52,12 @@ void validate(const LsdParameters& p);
 struct ContactCoefficients {
   double k_n = 0.0;
   double k_t = 0.0;
-  double gamma_n = 0.0;        // normal damping per unit effective mass [1/time]
-  double gamma_t = 0.0;        // tangential damping per unit effective mass [1/time]
+  double gamma_n = 0.0;  // normal damping per unit effective mass [1/time]
+  double gamma_t = 0.0;  // tangential damping per unit effective mass [1/time]
   double mu = 0.0;
-  double effective_mass = 0.0; // m_i m_j / (m_i + m_j); a wall has infinite mass → m_i
-  double radius_i = 0.0;       // centre of i to contact point
-  double radius_j = 0.0;       // centre of j to contact point (0 for a wall: it does not spin)
+  double effective_mass = 0.0;  // m_i m_j / (m_i + m_j); a wall has infinite mass → m_i
+  double radius_i = 0.0;        // centre of i to contact point
+  double radius_j = 0.0;        // centre of j to contact point (0 for a wall: it does not spin)
 };
 
 // Solid-sphere inertia factor Î = 4I/(m d²) = 2/5.
@@ -67,9 +67,9 @@ ContactCoefficients coefficients(const LsdParameters& p, ContactKind kind);
 
 // Derived time scales and restitution of one contact kind (closed forms: docs/model.md#the-lsd-law).
 struct ContactTimescales {
-  double omega_0 = 0.0;              // √(k_n/m_eff)
-  double damping_ratio = 0.0;        // ζ = γ_n/(2ω_0)
-  double omega_d = 0.0;              // ω_0 √(1 − ζ²)
+  double omega_0 = 0.0;                   // √(k_n/m_eff)
+  double damping_ratio = 0.0;             // ζ = γ_n/(2ω_0)
+  double omega_d = 0.0;                   // ω_0 √(1 − ζ²)
   double contact_duration_overlap = 0.0;  // π/ω_d
   double contact_duration_force = 0.0;    // first time k_n δ + m_eff γ_n δ̇ = 0
   double restitution_overlap = 0.0;       // e_n of a frictionless contact, overlap rule
@@ -78,9 +78,7 @@ struct ContactTimescales {
   double contact_duration(EndRule r) const {
     return r == EndRule::overlap ? contact_duration_overlap : contact_duration_force;
   }
-  double restitution(EndRule r) const {
-    return r == EndRule::overlap ? restitution_overlap : restitution_force;
-  }
+  double restitution(EndRule r) const { return r == EndRule::overlap ? restitution_overlap : restitution_force; }
 };
 
 ContactTimescales timescales(const LsdParameters& p, ContactKind kind);

@@ -168,9 +168,9 @@ std::optional<collision::RestitutionData> measurements(Arguments& a) {
   using collision::Observable;
   collision::RestitutionData d;
   const bool angles = a.numbers("angle", d.angle_deg);
-  for (auto [name, error, what] : {std::tuple{"beta", "beta_err", Observable::beta},
-                                   std::tuple{"e_t", "e_t_err", Observable::e_t},
-                                   std::tuple{"e_n", "e_n_err", Observable::e_n}}) {
+  for (auto [name, error, what] :
+       {std::tuple{"beta", "beta_err", Observable::beta}, std::tuple{"e_t", "e_t_err", Observable::e_t},
+        std::tuple{"e_n", "e_n_err", Observable::e_n}}) {
     collision::MeasuredColumn c;
     c.what = what;
     const bool given = a.numbers(name, c.value);
@@ -240,7 +240,8 @@ py::dict fit_columns(const app::FitCurve& c) {
   return out;
 }
 
-// calibrate(args, command, progress) -> calibration.json's text, law.json's, fit.csv's and lammps.in's, the fit's columns.
+// calibrate(args, command, progress) -> calibration.json's text, law.json's, fit.csv's and lammps.in's, the fit's
+// columns.
 py::dict calibrate(const py::dict& args, const std::string& command, const py::object& progress) {
   Arguments a(args);
   const app::CalibrateRequest r = calibrate_request(a);

@@ -17,8 +17,8 @@ Bed::Bed(const Scene& scene) : scene_(scene) {
   engine_ = make_engine(scene_, &initial);
   log_.capacity = scene_.max_contact_records;
   sampler_.init(scene_, planned_samples());
-  clock_.next_checkpoint = scene_.checkpoint_interval > 0 ? scene_.checkpoint_interval
-                                                          : std::numeric_limits<double>::infinity();
+  clock_.next_checkpoint =
+      scene_.checkpoint_interval > 0 ? scene_.checkpoint_interval : std::numeric_limits<double>::infinity();
 }
 
 long Bed::planned_steps() const {
@@ -89,8 +89,8 @@ void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock
   }
   sum += kinetic;
   const Stage& stage = scene.stages[std::min<int>(clock.stage, static_cast<int>(scene.stages.size()) - 1)];
-  const std::string where = fmt::format("at t = {:.9g} (stage {}, dt = t_c/{:g})", clock.time, stage.name,
-                                        stage.steps_per_tc);
+  const std::string where =
+      fmt::format("at t = {:.9g} (stage {}, dt = t_c/{:g})", clock.time, stage.name, stage.steps_per_tc);
   const std::string cause =
       "; likely cause: the time step is too large for k_n (a particle pressed by several contacts at once "
       "needs more steps_per_tc than one contact's stability limit) or k_n is too small for these speeds";
@@ -100,7 +100,8 @@ void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock
       const char* what[3] = {"position", "velocity", "spin"};
       for (int k = 0; k < 3; ++k)
         if (!isfinite(c[k]))
-          throw BlowUp(fmt::format("the bed blew up {}: particle {} has a {} that is not finite{}", where, i, what[k], cause));
+          throw BlowUp(
+              fmt::format("the bed blew up {}: particle {} has a {} that is not finite{}", where, i, what[k], cause));
     }
     throw BlowUp(fmt::format("the bed blew up {}: the kinetic energy is not finite{}", where, cause));
   }
@@ -112,9 +113,10 @@ void check_blow_up(const Scene& scene, const Particles& p, const RunClock& clock
     int fastest = 0;
     for (int i = 1; i < p.size(); ++i)
       if (norm2(p.velocity[i]) > norm2(p.velocity[fastest])) fastest = i;
-    throw BlowUp(fmt::format("the bed blew up {}: the mean kinetic energy per particle {:.6g} exceeds {:g} m(U^2/2 + g H) = "
-                             "{:.6g}, the fastest particle {} has |v| = {:.6g}{}",
-                             where, mean, kBlowUpEnergyFactor, bound, fastest, norm(p.velocity[fastest]), cause));
+    throw BlowUp(
+        fmt::format("the bed blew up {}: the mean kinetic energy per particle {:.6g} exceeds {:g} m(U^2/2 + g H) = "
+                    "{:.6g}, the fastest particle {} has |v| = {:.6g}{}",
+                    where, mean, kBlowUpEnergyFactor, bound, fastest, norm(p.velocity[fastest]), cause));
   }
 }
 

@@ -19,8 +19,8 @@ namespace stickslip::bulk {
 struct Progress {
   double time = 0.0, total_time = 0.0;
   int stage = 0;
-  long steps = 0;           // quanta done, in the whole run
-  long planned_steps = 0;   // of the whole stage plan
+  long steps = 0;          // quanta done, in the whole run
+  long planned_steps = 0;  // of the whole stage plan
   long steps_this_process = 0;
   double wall_seconds = 0.0;  // in this process
 };
@@ -49,8 +49,8 @@ class Bed {
   // Throws BlowUp (bulk/run/engine.hpp) when, after a chunk, the state is not finite or the mean kinetic
   // energy per particle exceeds kBlowUpEnergyFactor · m(U²/2 + g H) (U the velocity unit, H the
   // top wall's height above the wall's lowest point): no driving of the bed holds that much.
-  bool run(const std::function<void(const Bed&)>& on_checkpoint, const std::function<void(const Progress&)>& on_progress,
-           double stop_at_time = 0.0);
+  bool run(const std::function<void(const Bed&)>& on_checkpoint,
+           const std::function<void(const Progress&)>& on_progress, double stop_at_time = 0.0);
 
   // Continues the run with another engine from the current positions, velocities and spins
   // (contact histories start afresh). Only at the end of a stage (the next starts on the new

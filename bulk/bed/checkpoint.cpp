@@ -25,7 +25,7 @@ constexpr char kMagic[8] = {'S', 'T', 'S', 'L', 'B', 'E', 'D', '\0'};
 // 3: contact records carry delta_E_tangential; the event engine's cells (x, y, z) and canonical calendar.
 // 4: the event engine's held-back samples (runs per particle and bin).
 constexpr std::uint32_t kFormatVersion = 4;
-constexpr std::size_t kRecordBytes = 330;                // put_record's bytes per contact record
+constexpr std::size_t kRecordBytes = 330;                          // put_record's bytes per contact record
 constexpr std::size_t kEngineStateReserve = std::size_t(4) << 20;  // a reserve, not a limit
 
 void put_clock(Writer& w, const RunClock& c) {
@@ -102,7 +102,8 @@ Bed Bed::deserialize(const std::string& bytes) {
   b.scene_ = scene_from_json(nlohmann::json::parse(r.get_string()));
   validate(b.scene_);
   b.engine_ = make_engine(b.scene_, nullptr);
-  if (r.get_string() != b.engine_->name()) throw std::runtime_error("checkpoint engine does not match its scene (corrupt)");
+  if (r.get_string() != b.engine_->name())
+    throw std::runtime_error("checkpoint engine does not match its scene (corrupt)");
   get_clock(r, b.clock_);
   b.engine_->read_state(r);
   const auto n_records = r.get<std::uint64_t>();

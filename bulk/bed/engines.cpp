@@ -30,7 +30,7 @@ struct MemoryPart {
 };
 std::array<MemoryPart, 3> memory_parts(const Scene& scene) {
   const double state = scene.engine == EngineKind::soft ? SoftEngine::estimated_state_bytes(scene)
-                                                       : EventEngine::estimated_state_bytes(scene);
+                                                        : EventEngine::estimated_state_bytes(scene);
   // The profile bins, H/bin_width + 1 of kBinFields doubles per block, held three times (the sampler,
   // its view with the event engine's held-back samples, and the serialized checkpoint).
   const double bins = std::ceil((scene.top_wall_height - scene.wall_min()) / scene.bin_width) + 1.0;
@@ -66,13 +66,15 @@ void require_memory(const Scene& scene, std::uint64_t available) {
                                             [](const MemoryPart& a, const MemoryPart& b) { return a.bytes < b.bytes; });
   const std::string key = top.key;
   const std::string what =
-      key == "number_density"    ? fmt::format("N = Nd^2 L^2 = {} spheres", scene.particle_count())
-      : key == "top_wall_height" ? fmt::format("{:.3g} profile bins of bin_width {:g} up to H in {} blocks",
-                                               std::ceil((scene.top_wall_height - scene.wall_min()) / scene.bin_width) + 1.0,
-                                               scene.bin_width, scene.blocks)
-                                 : fmt::format("{} stored contact records", scene.max_contact_records);
-  const std::string text = fmt::format("a scene within the {:.3g} GB this process may use: {} need about {:.3g} GB (engine {})",
-                                       available / 1e9, what, 2 * top.bytes / 1e9, to_string(scene.engine));
+      key == "number_density" ? fmt::format("N = Nd^2 L^2 = {} spheres", scene.particle_count())
+      : key == "top_wall_height"
+          ? fmt::format("{:.3g} profile bins of bin_width {:g} up to H in {} blocks",
+                        std::ceil((scene.top_wall_height - scene.wall_min()) / scene.bin_width) + 1.0, scene.bin_width,
+                        scene.blocks)
+          : fmt::format("{} stored contact records", scene.max_contact_records);
+  const std::string text =
+      fmt::format("a scene within the {:.3g} GB this process may use: {} need about {:.3g} GB (engine {})",
+                  available / 1e9, what, 2 * top.bytes / 1e9, to_string(scene.engine));
   const double value = key == "number_density"    ? scene.number_density
                        : key == "top_wall_height" ? scene.top_wall_height
                                                   : static_cast<double>(scene.max_contact_records);

@@ -196,8 +196,7 @@ std::int32_t EventCalendar::earliest_list() {
   const std::size_t ahead = (b - start) & mask_;
   if (ahead != 0) {
     base_ += static_cast<std::int64_t>(ahead);
-    if (!overflow_.empty() && place_[overflow_[0]].key <= base_ + static_cast<std::int64_t>(mask_))
-      advance_base(base_);
+    if (!overflow_.empty() && place_[overflow_[0]].key <= base_ + static_cast<std::int64_t>(mask_)) advance_base(base_);
   }
   // Every filed list is in this bucket or a later one (the heap's are beyond the window), and equal
   // times share a bucket: the minimum by `before` within the bucket is the minimum over all lists,
@@ -264,7 +263,6 @@ void EventCalendar::refresh_front(std::size_t list) {
   }
   settle_front(list);
 }
-
 
 bool EventCalendar::refuse(double time, std::int32_t a, std::int32_t b) const {
   if (std::isnan(time)) throw std::invalid_argument("EventCalendar::schedule: time is NaN");

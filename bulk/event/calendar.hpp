@@ -182,9 +182,9 @@ class EventCalendar {
     is_dirty_[list] |= kPlaceStale;
   }
   [[noreturn]] void refuse_crossing(double time, std::int32_t particle) const;
-  void update_index();          // refreshes the dirty lists' fronts and moves them to their buckets
+  void update_index();           // refreshes the dirty lists' fronts and moves them to their buckets
   std::int32_t earliest_list();  // the list whose front is earliest by `before`, −1 if none
-  void rebuild_index();         // chooses the bucket width from the fronts and files every list anew
+  void rebuild_index();          // chooses the bucket width from the fronts and files every list anew
 
   // Bucket queue (see the top of the file). A list's place: in no bucket (empty front), in window
   // bucket `key` (prev/next: its neighbours there, −1 at the ends) or in the overflow heap at
@@ -207,9 +207,9 @@ class EventCalendar {
   // fronts, and how often (in peeks per list) the width is chosen again as the fronts' spacing drifts.
   static constexpr double kSpacingsPerBucket = 0.5;
   static constexpr std::size_t kPeeksPerListBetweenRebuilds = 8;
-  static constexpr std::size_t kMostBucketsPerList = 16;  // bounds the window's memory
-  void refile(std::int32_t list);                      // to the bucket of its front (which changed)
-  void file(std::int32_t list, std::int64_t key);      // into bucket `key`, in the window or the heap
+  static constexpr std::size_t kMostBucketsPerList = 16;   // bounds the window's memory
+  void refile(std::int32_t list);                          // to the bucket of its front (which changed)
+  void file(std::int32_t list, std::int64_t key);          // into bucket `key`, in the window or the heap
   void file_outside(std::int32_t list, std::int64_t key);  // `key` not in the window
   void unfile(std::int32_t list);
   void advance_base(std::int64_t base);  // base_ forward; heap entries now in the window move in
@@ -226,16 +226,16 @@ class EventCalendar {
   std::vector<double> front_time_;         // its time (kNever if empty)
   std::vector<std::int32_t> dirty_;        // lists whose front changed since the last index update
   std::vector<std::uint8_t> is_dirty_;
-  std::vector<Place> place_;               // per list
-  std::vector<std::int32_t> bucket_;       // window bucket key & mask_: its first list, −1 if empty
-  std::vector<std::uint64_t> occupied_;    // a bit per window bucket
-  std::vector<std::int32_t> overflow_;     // min-heap by key of the lists beyond the window
-  std::size_t mask_ = 0;                   // window size M − 1 (M a power of two ≥ 64)
-  std::int64_t base_ = 0;                  // the window's first bucket: no filed key is below it
+  std::vector<Place> place_;             // per list
+  std::vector<std::int32_t> bucket_;     // window bucket key & mask_: its first list, −1 if empty
+  std::vector<std::uint64_t> occupied_;  // a bit per window bucket
+  std::vector<std::int32_t> overflow_;   // min-heap by key of the lists beyond the window
+  std::size_t mask_ = 0;                 // window size M − 1 (M a power of two ≥ 64)
+  std::int64_t base_ = 0;                // the window's first bucket: no filed key is below it
   std::size_t in_window_ = 0;
-  double inverse_width_ = 1.0;             // 1 / w
-  std::int32_t winner_ = -1;               // the list of the event the last peek returned
-  std::size_t peeks_until_rebuild_ = 0;    // the width follows the fronts' spacing as the run goes
+  double inverse_width_ = 1.0;           // 1 / w
+  std::int32_t winner_ = -1;             // the list of the event the last peek returned
+  std::size_t peeks_until_rebuild_ = 0;  // the width follows the fronts' spacing as the run goes
   std::size_t size_ = 0;
 };
 

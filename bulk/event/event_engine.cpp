@@ -83,7 +83,8 @@ EventEngine::CellGrid EventEngine::cells_of(const Scene& scene) {
   // Layers of height h = d (the smallest that keeps partners in neighbouring cells) up to the
   // height that holds the bed: 64 d, or 16 times the height of the bed packed into layers
   // (N d³/L²) for deeper beds, and never above the lid; one open-ended layer above.
-  const double packed = static_cast<double>(scene.particle_count()) * d * d * d / (scene.base_length * scene.base_length);
+  const double packed =
+      static_cast<double>(scene.particle_count()) * d * d * d / (scene.base_length * scene.base_length);
   const double layered = std::min(scene.top_wall_height, std::max(64.0 * d, 16.0 * packed));
   c.layers = std::max(1, static_cast<int>(std::ceil(layered / d)));
   return c;
@@ -180,8 +181,8 @@ struct NextCrossing {
   double time = kNever;
   int direction = 0;
 };
-NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int cy, int layer, int layers,
-                           double width, double height, double g) {
+NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int cy, int layer, int layers, double width,
+                           double height, double g) {
   NextCrossing c;
   // Written with selects rather than branches on the sign of the velocity (unpredictable).
   auto consider = [&](double position, double velocity, int cell, int plus, int minus) {
@@ -221,15 +222,16 @@ NextCrossing next_crossing(const Vec3& x, const Vec3& v, double t, int cx, int c
 // ---------------------------------------------------------------------------------------------
 // Prediction
 
-[[gnu::always_inline]] inline void EventEngine::predict_pair_with(int i, int cell, double shift_x, double shift_y, double now, const Vec3& ri,
-                                    const Vec3& vi) {
+[[gnu::always_inline]] inline void EventEngine::predict_pair_with(int i, int cell, double shift_x, double shift_y,
+                                                                  double now, const Vec3& ri, const Vec3& vi) {
   const double g = scene_.gravity, d = scene_.law.diameter;
   for (int j = head_[cell]; j >= 0; j = flight_[j].next) {
     if (j == i) continue;
     Vec3 rj = event::position_at(flight_[j].r, flight_[j].v, flight_[j].t, now, g);
     rj.x += shift_x;
     rj.y += shift_y;
-    const double when = event::predict_pair(ri - rj, vi - event::velocity_at(flight_[j].v, flight_[j].t, now, g), now, d);
+    const double when =
+        event::predict_pair(ri - rj, vi - event::velocity_at(flight_[j].v, flight_[j].t, now, g), now, d);
     if (when != kNever) calendar_.schedule(when, EventType::pair_collision, i, j);
   }
 }
@@ -238,7 +240,8 @@ void EventEngine::predict(int i, double now, int crossing) {
   const int column = column_of(cell_[i]), layer = layer_of(cell_[i]);
   const int cx = column % columns_, cy = column / columns_;
   const double L = scene_.base_length, g = scene_.gravity;
-  const Vec3 ri = event::position_at(flight_[i].r, flight_[i].v, flight_[i].t, now, g), vi = event::velocity_at(flight_[i].v, flight_[i].t, now, g);
+  const Vec3 ri = event::position_at(flight_[i].r, flight_[i].v, flight_[i].t, now, g),
+             vi = event::velocity_at(flight_[i].v, flight_[i].t, now, g);
   // The neighbouring columns at offsets −1, 0, +1 in x and in y, and the image shifts of their
   // particles (periodic in x and y).
   int nx[3], ny[3];
@@ -246,10 +249,14 @@ void EventEngine::predict(int i, double now, int crossing) {
   for (int k = 0; k < 3; ++k) {
     nx[k] = cx + k - 1, ny[k] = cy + k - 1;
     sx[k] = sy[k] = 0.0;
-    if (nx[k] < 0) nx[k] += columns_, sx[k] = -L;
-    else if (nx[k] >= columns_) nx[k] -= columns_, sx[k] = L;
-    if (ny[k] < 0) ny[k] += columns_, sy[k] = -L;
-    else if (ny[k] >= columns_) ny[k] -= columns_, sy[k] = L;
+    if (nx[k] < 0)
+      nx[k] += columns_, sx[k] = -L;
+    else if (nx[k] >= columns_)
+      nx[k] -= columns_, sx[k] = L;
+    if (ny[k] < 0)
+      ny[k] += columns_, sy[k] = -L;
+    else if (ny[k] >= columns_)
+      ny[k] -= columns_, sy[k] = L;
     ny[k] *= columns_;
   }
   // The cells to scan as bits: bit 3k + l + 1 for layer `layer` + l (l = −1, 0, 1) of column k =
@@ -262,7 +269,7 @@ void EventEngine::predict(int i, double now, int crossing) {
     shift_y[k] = sy[k / 3];
   }
   static constexpr std::uint8_t kColumnOfBit[27] = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4,
-                                                   4, 5, 5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8};
+                                                    4, 5, 5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8};
   auto scan = [&](std::uint32_t bits) {
     while (bits) {
       const int b = std::countr_zero(bits);
@@ -284,7 +291,8 @@ void EventEngine::predict(int i, double now, int crossing) {
       const double tau = event::fall_time(above, vz, g);
       if (tau != kNever) calendar_.schedule(now + tau, EventType::wall_zone, i);
     } else {
-      calendar_.schedule(event::predict_bottom_wall(z, vz, now, horizon_, radius_, g, wall_).time, EventType::bottom_wall, i);
+      calendar_.schedule(event::predict_bottom_wall(z, vz, now, horizon_, radius_, g, wall_).time,
+                         EventType::bottom_wall, i);
     }
     calendar_.schedule(event::predict_top_wall(z, vz, now, radius_, g, scene_.top_wall_height), EventType::top_wall, i);
   } else if (crossing == kPlusZ || crossing == kMinusZ) {
@@ -307,8 +315,8 @@ void EventEngine::predict(int i, double now, int crossing) {
 }
 
 void EventEngine::schedule_next_crossing(int i, int cx, int cy, int layer) {
-  const NextCrossing c =
-      next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, cx, cy, layer, layers_, column_width_, layer_height_, scene_.gravity);
+  const NextCrossing c = next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, cx, cy, layer, layers_, column_width_,
+                                       layer_height_, scene_.gravity);
   crossing_direction_[i] = static_cast<std::uint8_t>(c.direction);
   calendar_.schedule_crossing(c.time, i);
 }
@@ -355,9 +363,8 @@ void EventEngine::collide_pair(int i, int j, double now, bool sampling, ContactL
   if (g.normal > 0.0) {
     const bool collapse = collapse_guard(i, now, tc_pair_) || collapse_guard(j, now, tc_pair_);
     const auto p = map_.at(ContactKind::pair, g.angle_deg(), first_touch_phase(now));
-    const collision::BodyState post =
-        collision::apply_collision(pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::pair,
-                                   scene_.law.mass, d);
+    const collision::BodyState post = collision::apply_collision(
+        pre, n, collapse ? 1.0 : p.e_n, collapse ? -1.0 : p.beta, ContactKind::pair, scene_.law.mass, d);
     end_run(i);
     end_run(j);
     flight_[i].v = post.v_i;
@@ -421,8 +428,12 @@ void EventEngine::cross(int i, double now) {
     case kMinusY:
       if (--ny < 0) ny = columns_ - 1, flight_[i].r.y += L;
       break;
-    case kPlusZ: ++layer; break;
-    default: --layer; break;
+    case kPlusZ:
+      ++layer;
+      break;
+    default:
+      --layer;
+      break;
   }
   remove_from_cell(i);
   insert_into_cell(i, cell_at(ny * columns_ + nx, layer));
@@ -440,10 +451,18 @@ void EventEngine::advance(long quanta, RunClock& clock, ContactLog& log, bool sa
     calendar_.drop_front();
     const event::Event& e = *next;
     switch (e.type) {
-      case EventType::pair_collision: collide_pair(e.a, e.b, e.time, sampling, log); break;
-      case EventType::bottom_wall: collide_wall(e.a, kBottomWall, e.time, sampling, log); break;
-      case EventType::top_wall: collide_wall(e.a, kTopWall, e.time, sampling, log); break;
-      case EventType::cell_crossing: cross(e.a, e.time); break;
+      case EventType::pair_collision:
+        collide_pair(e.a, e.b, e.time, sampling, log);
+        break;
+      case EventType::bottom_wall:
+        collide_wall(e.a, kBottomWall, e.time, sampling, log);
+        break;
+      case EventType::top_wall:
+        collide_wall(e.a, kTopWall, e.time, sampling, log);
+        break;
+      case EventType::cell_crossing:
+        cross(e.a, e.time);
+        break;
       case EventType::wall_zone: {
         const Vec3 r = event::position_at(flight_[e.a].r, flight_[e.a].v, flight_[e.a].t, e.time, scene_.gravity);
         const Vec3 v = event::velocity_at(flight_[e.a].v, flight_[e.a].t, e.time, scene_.gravity);
@@ -484,8 +503,14 @@ const Particles& EventEngine::particles(const RunClock& clock) const {
   for (int i = 0; i < n_; ++i) {
     Vec3 r = event::position_at(flight_[i].r, flight_[i].v, flight_[i].t, clock.time, g);
     // r −= L⌊r/L⌋ without the division (a particle is in its column up to round-off, −L ≤ r < 2L).
-    if (r.x < 0.0) r.x += L; else if (r.x >= L) r.x -= L;
-    if (r.y < 0.0) r.y += L; else if (r.y >= L) r.y -= L;
+    if (r.x < 0.0)
+      r.x += L;
+    else if (r.x >= L)
+      r.x -= L;
+    if (r.y < 0.0)
+      r.y += L;
+    else if (r.y >= L)
+      r.y -= L;
     synchronized_.position[i] = r;
     synchronized_.velocity[i] = event::velocity_at(flight_[i].v, flight_[i].t, clock.time, g);
   }
@@ -497,7 +522,8 @@ const Particles& EventEngine::particles(const RunClock& clock) const {
 
 void EventEngine::add_run(int i, double* a, double* tot) const {
   add_samples_to_bin(a + static_cast<std::size_t>(run_bin_[i]) * kBinFields, tot[0], tot[1], tot[2], run_count_[i],
-                     inv_u0_ * flight_[i].v.x, inv_u0_ * flight_[i].v.y, run_vz_[i], run_vz2_[i],  // v_x, v_y constant over the run
+                     inv_u0_ * flight_[i].v.x, inv_u0_ * flight_[i].v.y, run_vz_[i],
+                     run_vz2_[i],  // v_x, v_y constant over the run
                      spin_scale_ * spins()[i]);
 }
 
@@ -566,11 +592,12 @@ double EventEngine::total_energy(const RunClock& clock) const {
 collision::IntegratorSettings EventEngine::map_integrator(ContactKind kind) const { return map_settings(scene_, kind); }
 
 std::string EventEngine::integrator() const {
-  return fmt::format("event-driven hard spheres: exact parabolic flights under gravity, each collision applied instantly "
-                     "through the collision map (e_n and beta against impact angle; {}); inelastic collapse by the TC "
-                     "model (a collision within t_c = {:.6g} (pair), {:.6g} (wall) of the particle's previous collision "
-                     "is elastic and smooth)",
-                     map_.provenance(), tc_pair_, tc_wall_);
+  return fmt::format(
+      "event-driven hard spheres: exact parabolic flights under gravity, each collision applied instantly "
+      "through the collision map (e_n and beta against impact angle; {}); inelastic collapse by the TC "
+      "model (a collision within t_c = {:.6g} (pair), {:.6g} (wall) of the particle's previous collision "
+      "is elastic and smooth)",
+      map_.provenance(), tc_pair_, tc_wall_);
 }
 
 std::string EventEngine::time_step_text() const {
@@ -612,7 +639,8 @@ event::Event get_event(checkpoint_io::Reader& r, int n) {
   event::Event e;
   r.get(e.time);
   const auto type = r.get<std::uint8_t>();
-  if (type > static_cast<std::uint8_t>(event::kLastEventType)) throw std::runtime_error("checkpoint is corrupt (event type)");
+  if (type > static_cast<std::uint8_t>(event::kLastEventType))
+    throw std::runtime_error("checkpoint is corrupt (event type)");
   e.type = static_cast<EventType>(type);
   r.get(e.a);
   r.get(e.b);
@@ -661,8 +689,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   r.get_vector(t);
   r.get_vector(last_collision_);
   const auto n_cells = r.get<std::uint64_t>();
-  if (n_cells != cell_count())
-    throw std::runtime_error("checkpoint is inconsistent with its scene (cells)");
+  if (n_cells != cell_count()) throw std::runtime_error("checkpoint is inconsistent with its scene (cells)");
   r.get_vector(cell_);
   std::vector<std::uint64_t> counters;
   r.get_vector(counters);
@@ -706,10 +733,10 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
   crossing_direction_.assign(n, 0);
   for (int i = 0; i < n_; ++i) {
     const int column = column_of(cell_[i]);
-    crossing_direction_[i] = static_cast<std::uint8_t>(next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, column % columns_,
-                                                                    column / columns_, layer_of(cell_[i]), layers_,
-                                                                    column_width_, layer_height_, scene_.gravity)
-                                                          .direction);
+    crossing_direction_[i] = static_cast<std::uint8_t>(
+        next_crossing(flight_[i].r, flight_[i].v, flight_[i].t, column % columns_, column / columns_,
+                      layer_of(cell_[i]), layers_, column_width_, layer_height_, scene_.gravity)
+            .direction);
   }
   calendar_.restore(std::move(events), std::move(counters));
 }

@@ -90,7 +90,7 @@ class EventEngine final : public Engine {
   // Adds particle i's held-back run of samples to the bin sums `a` (bins × kBinFields) and totals `tot`.
   void add_run(int i, double* a, double* tot) const;
   void add_run(int i, Sampler& s) const;  // ... to the Sampler's block run_block_
-  void end_run(int i);  // before i's velocity or spin changes: its run goes to the spill
+  void end_run(int i);                    // before i's velocity or spin changes: its run goes to the spill
   void record(int i, int j, const Vec3& normal, const collision::BodyState& pre, const collision::BodyState& post,
               contact::ContactKind kind, collision::Regime regime, bool binary, double now, ContactLog& log) const;
 
@@ -154,9 +154,9 @@ class EventEngine final : public Engine {
   // and bins as Sampler::add; sums grouped by run. All of it is checkpointed state.
   std::vector<std::int32_t> run_bin_, run_count_;
   std::vector<double> run_vz_, run_vz2_;
-  std::vector<double> spill_;         // [bin][field] of the block run_block_
+  std::vector<double> spill_;  // [bin][field] of the block run_block_
   double spill_totals_[3] = {0, 0, 0};
-  int run_block_ = -1;                // the sampling block of the runs and spill (−1: none)
+  int run_block_ = -1;                      // the sampling block of the runs and spill (−1: none)
   double inv_u0_ = 0.0, spin_scale_ = 0.0;  // sample_units(scene_), as the Sampler's
 
   mutable Particles synchronized_;  // the state at the clock's time, for samples and outputs

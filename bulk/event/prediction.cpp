@@ -12,9 +12,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kMaxRootIterations = 200;
 
 struct Sample {
-  double f;         // function value
-  double df;        // its derivative
-  double d2f = 0.0; // its second derivative (0: Newton steps)
+  double f;          // function value
+  double df;         // its derivative
+  double d2f = 0.0;  // its second derivative (0: Newton steps)
 };
 
 // Safeguarded Newton on a bracket with f(lo) > 0 ≥ f(hi): returns hi of the final bracket, a time
@@ -61,8 +61,13 @@ double close_bracket(const F& f, double lo, Sample s_lo, double hi, Sample s_hi)
 class BottomGap {
  public:
   BottomGap(double z0, double vz, double t0, double radius, double gravity, const VibratingWall& wall)
-      : base_(z0 - radius), vz_(vz), t0_(t0), g_(gravity), a_(wall.amplitude),
-        omega_(wall.angular_frequency()), sine_(wall.motion == WallMotion::sine) {}
+      : base_(z0 - radius),
+        vz_(vz),
+        t0_(t0),
+        g_(gravity),
+        a_(wall.amplitude),
+        omega_(wall.angular_frequency()),
+        sine_(wall.motion == WallMotion::sine) {}
 
   struct Value {
     double h, dh, d2h;

@@ -49,7 +49,9 @@ inline Vec3 position_at(const Vec3& r_p, const Vec3& v_p, double t_p, double t, 
 inline Vec3 velocity_at(const Vec3& v_p, double t_p, double t, double gravity) {
   return {v_p.x, v_p.y, v_p.z - gravity * (t - t_p)};
 }
-inline Vec3 position_at(const FreeFlight& p, double t, double gravity) { return position_at(p.r, p.v, p.t, t, gravity); }
+inline Vec3 position_at(const FreeFlight& p, double t, double gravity) {
+  return position_at(p.r, p.v, p.t, t, gravity);
+}
 inline Vec3 velocity_at(const FreeFlight& p, double t, double gravity) { return velocity_at(p.v, p.t, t, gravity); }
 // The state carried to time t (position_at and velocity_at together).
 FreeFlight advance(const FreeFlight& p, double t, double gravity);
@@ -62,12 +64,12 @@ struct VibratingWall {
   WallMotion motion = WallMotion::sine;
 
   static VibratingWall of(const Scene& s) { return {s.amplitude, s.frequency, s.wall_motion}; }
-  double angular_frequency() const;  // ω = 2πf
-  double position(double t) const;   // z_w(t)
-  double velocity(double t) const;   // z_w'(t)
+  double angular_frequency() const;     // ω = 2πf
+  double position(double t) const;      // z_w(t)
+  double velocity(double t) const;      // z_w'(t)
   double acceleration(double t) const;  // z_w''(t) = −Aω² sin 2πft (sine), Aω² cos 2πft (wiggle)
-  double lowest() const;   // min z_w: −A (sine), 0 (wiggle)
-  double highest() const;  // max z_w: A (sine), 2A (wiggle)
+  double lowest() const;                // min z_w: −A (sine), 0 (wiggle)
+  double highest() const;               // max z_w: A (sine), 2A (wiggle)
 };
 
 struct WallHit {

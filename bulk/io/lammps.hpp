@@ -126,7 +126,7 @@ class ContactTracker {
   ~ContactTracker();
   void add(const DumpFrame& frame);  // frames of consecutive steps; contacts open at the first are not followed
   long without_states() const { return without_states_; }
-  long open() const;                 // contacts in progress (not ended in the frames so far)
+  long open() const;  // contacts in progress (not ended in the frames so far)
 
  private:
   struct Open;

@@ -113,14 +113,16 @@ bool DumpReader::next(DumpFrame& f) {
   if (!have_time) fail("a snapshot without ITEM: TIME (the deck writes dump_modify time yes)");
   if (!have_units && f.line == 1) fail("no ITEM: UNITS in the first snapshot (the deck writes dump_modify units yes)");
   if (f.step <= last_step_)
-    fail("timestep " + std::to_string(f.step) + " after " + std::to_string(last_step_) + ": snapshots out of time order");
+    fail("timestep " + std::to_string(f.step) + " after " + std::to_string(last_step_) +
+         ": snapshots out of time order");
   last_step_ = f.step;
   const auto cols = words(s.substr(11));
   const char* need[10] = {"id", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz"};
   int where[10];
   for (int k = 0; k < 10; ++k) {
     const auto it = std::find(cols.begin(), cols.end(), need[k]);
-    if (it == cols.end()) fail(std::string("column ") + need[k] + " missing (need id x y z vx vy vz omegax omegay omegaz)");
+    if (it == cols.end())
+      fail(std::string("column ") + need[k] + " missing (need id x y z vx vy vz omegax omegay omegaz)");
     where[k] = static_cast<int>(it - cols.begin());
   }
   f.id.resize(count);
@@ -135,7 +137,8 @@ bool DumpReader::next(DumpFrame& f) {
     for (std::size_t c = 0; c < cols.size(); ++c) {
       char* end = nullptr;
       val[c] = std::strtod(p, &end);
-      if (end == p) fail("atom line with " + std::to_string(c) + " values, the header names " + std::to_string(cols.size()));
+      if (end == p)
+        fail("atom line with " + std::to_string(c) + " values, the header names " + std::to_string(cols.size()));
       p = end;
     }
     while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
@@ -182,9 +185,10 @@ LammpsDeck read_lammps_deck(const std::string& path, const std::optional<Scene>&
           plan_line(e.path(), text))
         found.push_back(e.path());
     if (found.size() != 1)
-      throw contact::ParameterError("--lammps", path,
-                                    "a deck written by stickslip bed --export-lammps, or a directory holding exactly one (" +
-                                        std::to_string(found.size()) + " found)");
+      throw contact::ParameterError(
+          "--lammps", path,
+          "a deck written by stickslip bed --export-lammps, or a directory holding exactly one (" +
+              std::to_string(found.size()) + " found)");
     deck = found[0];
   } else if (!fs::is_regular_file(deck)) {
     throw contact::ParameterError("--lammps", path, "an existing deck file or directory");
@@ -200,8 +204,8 @@ LammpsDeck read_lammps_deck(const std::string& path, const std::optional<Scene>&
     throw DumpError(deck.string() + ": the " + kLammpsDeckTag + " line is not JSON (" + e.what() + ")");
   }
   if (d.plan.value("format", 0) != kLammpsDeckFormat)
-    throw DumpError(deck.string() + ": deck format " + std::to_string(d.plan.value("format", 0)) + ", this stickslip reads " +
-                    std::to_string(kLammpsDeckFormat));
+    throw DumpError(deck.string() + ": deck format " + std::to_string(d.plan.value("format", 0)) +
+                    ", this stickslip reads " + std::to_string(kLammpsDeckFormat));
   d.scene = scene_from_json(d.plan.at("scene"));
   if (scene_override) {
     const Scene& s = *scene_override;
@@ -232,7 +236,8 @@ int DeckWall::stage_of_step(long step) const {
 }
 double DeckWall::time_of_step(long step) const {
   const auto& st = (*stages)[stage_of_step(step)];
-  return st.at("start_time").get<double>() + static_cast<double>(step - st.at("first_step").get<long>()) * st.at("dt").get<double>();
+  return st.at("start_time").get<double>() +
+         static_cast<double>(step - st.at("first_step").get<long>()) * st.at("dt").get<double>();
 }
 // z_w = lo + A(1 − cos ω(t − t_0)), LAMMPS's wiggle with its phase counted from the stage's fix.
 double DeckWall::z(long step) const {
@@ -250,10 +255,10 @@ double DeckWall::velocity(long step) const {
 
 struct ContactTracker::Open {
   ActiveContact a;
-  long i = 0, j = 0;      // atom ids; j = kBottomWall / kTopWall for a wall
-  long last_step = 0;     // last frame in which it touched
-  bool complete = true;   // its pre state was in the dump
-  bool seen = false;      // touches in the current frame
+  long i = 0, j = 0;     // atom ids; j = kBottomWall / kTopWall for a wall
+  long last_step = 0;    // last frame in which it touched
+  bool complete = true;  // its pre state was in the dump
+  bool seen = false;     // touches in the current frame
 };
 
 ContactTracker::ContactTracker(const Scene& scene, const DeckWall& wall, long atoms, ContactLog& log)
@@ -271,7 +276,9 @@ std::vector<std::pair<long, long>> touching_in(const DumpFrame& f, const Scene& 
   const double cell = L / nc;
   std::unordered_map<long, std::vector<int>> cells;
   auto key = [&](int cx, int cy, long cz) { return (cz * nc + cy) * nc + cx; };
-  auto cx_of = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - L * std::floor(x / L)) / cell)), 0, nc - 1); };
+  auto cx_of = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - L * std::floor(x / L)) / cell)), 0, nc - 1);
+  };
   const double zlo = wall_lo - 2.0;
   for (std::size_t r = 0; r < f.id.size(); ++r)
     cells[key(cx_of(f.x[r].x), cx_of(f.x[r].y), static_cast<long>(std::floor((f.x[r].z - zlo) / cell)))].push_back(
@@ -440,8 +447,9 @@ void ContactTracker::add(const DumpFrame& f) {
 EngineDescription LammpsRun::engine() const {
   EngineDescription e;
   e.name = "lammps";
-  e.integrator = "LAMMPS fix nve/sphere with pair gran/hooke/history and fix wall/gran hooke/history (velocity Verlet "
-                 "with rotation), read back from its dumps by stickslip analyze";
+  e.integrator =
+      "LAMMPS fix nve/sphere with pair gran/hooke/history and fix wall/gran hooke/history (velocity Verlet "
+      "with rotation), read back from its dumps by stickslip analyze";
   std::string o;
   for (std::size_t i = 0; i < scene.stages.size(); ++i) {
     const Stage& st = scene.stages[i];
@@ -510,8 +518,9 @@ LammpsRun analyse_lammps(const LammpsDeck& deck) {
       ++run.snapshots;
     }
     if (run.snapshots != planned)
-      throw DumpError(states.path() + ": " + std::to_string(run.snapshots) + " snapshots in sampling stages, the deck plans " +
-                      std::to_string(planned) + " (a truncated or unfinished run?)");
+      throw DumpError(states.path() + ": " + std::to_string(run.snapshots) +
+                      " snapshots in sampling stages, the deck plans " + std::to_string(planned) +
+                      " (a truncated or unfinished run?)");
   }
   if (!plan.at("contact_dump").is_null()) {
     DumpReader contacts(dir / plan.at("contact_dump").get<std::string>(), plan, false);
@@ -523,7 +532,8 @@ LammpsRun analyse_lammps(const LammpsDeck& deck) {
       check_time(contacts, f);
       if (f.step < first || f.step > last)
         throw DumpError(contacts.path() + ":" + std::to_string(f.line) + ": step " + std::to_string(f.step) +
-                        " outside the deck's contact window [" + std::to_string(first) + ", " + std::to_string(last) + "]");
+                        " outside the deck's contact window [" + std::to_string(first) + ", " + std::to_string(last) +
+                        "]");
       tracker.add(f);
       ++run.contact_frames;
     }

@@ -43,9 +43,8 @@ nlohmann::json lammps_deck_plan(const Bed& bed, const LammpsExportOptions& opt, 
   plan["N"] = n;
   plan["units"] = "lj";
   plan["box"] = {{0.0, s.base_length}, {0.0, s.base_length}, {s.wall_min() - 1.0, s.top_wall_height + 1.0}};
-  plan["wall"] = {{"lo", s.wall_motion == WallMotion::wiggle ? 0.0 : -s.amplitude},
-                  {"amplitude", s.amplitude},
-                  {"period", period}};
+  plan["wall"] = {
+      {"lo", s.wall_motion == WallMotion::wiggle ? 0.0 : -s.amplitude}, {"amplitude", s.amplitude}, {"period", period}};
   plan["start_time"] = clock.time;  // the bed's time at export; LAMMPS's clock starts at 0
   nlohmann::json stages = nlohmann::json::array();
   long step = 0;
@@ -110,10 +109,10 @@ nlohmann::json lammps_deck_plan(const Bed& bed, const LammpsExportOptions& opt, 
     const std::string sizes = "the states dump takes " + gigabytes(states_bytes) +
                               " and the every-step contact dump up to " + gigabytes(contact_bytes);
     if (contact_bytes > 0)
-      throw contact::ParameterError("--lammps-contact-window", opt.contact_window,
-                                    "a window whose dumps stay under --lammps-dump-limit = " +
-                                        gigabytes(opt.dump_limit_bytes) + ": " + sizes +
-                                        " (shorten the window, 0 for none, or raise --lammps-dump-limit)");
+      throw contact::ParameterError(
+          "--lammps-contact-window", opt.contact_window,
+          "a window whose dumps stay under --lammps-dump-limit = " + gigabytes(opt.dump_limit_bytes) + ": " + sizes +
+              " (shorten the window, 0 for none, or raise --lammps-dump-limit)");
     throw contact::ParameterError("--lammps-dump-limit", opt.dump_limit_bytes / 1e9,
                                   "at least the dumps' size: " + sizes + " (raise it or sample less often)");
   }
@@ -163,8 +162,9 @@ struct Deck {
 
   // The moving bottom wall (LAMMPS wiggle), defined afresh at each new wall origin.
   void bottom_wall(std::string& o) const {
-    put(o, "fix bottom all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane {:.17g} NULL wiggle z "
-           "{:.17g} {:.17g}\n",
+    put(o,
+        "fix bottom all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane {:.17g} NULL wiggle z "
+        "{:.17g} {:.17g}\n",
         wc.k_n, wc.k_t, wc.gamma_n, wc.gamma_t, wc.mu, lo, s.amplitude, period);
   }
 
@@ -177,8 +177,9 @@ struct Deck {
     put(o, "# dumps: {} (id x y z vx vy vz omegax omegay omegaz every sample_interval in sampling stages): about {}",
         plan["states_dump"].get<std::string>(), gigabytes(plan["states_dump_bytes"].get<double>()));
     if (window)
-      put(o, "; {} (every step for {:.17g} time units, the atoms within {:.17g} d of a contact): at most {} (all atoms "
-             "every step), in a dilute bed a few % of it",
+      put(o,
+          "; {} (every step for {:.17g} time units, the atoms within {:.17g} d of a contact): at most {} (all atoms "
+          "every step), in a dilute bed a few % of it",
           plan["contact_dump"].get<std::string>(), plan["contact_window"]["time"].get<double>(),
           plan["near_gap"].get<double>(), gigabytes(plan["contact_dump_max_bytes"].get<double>()));
     const double wall_zeta = wc.gamma_n / (2 * std::sqrt(wc.k_n / wc.effective_mass));
@@ -205,8 +206,8 @@ struct Deck {
     put(o, "read_data {}\n", data_name);
     if (window) {
       // pair zero reaches near_gap beyond contact, so that compute coord/atom may look that far.
-      put(o, "pair_style hybrid/overlay gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zero {:.17g}\n", pc.k_n,
-          pc.k_t, pc.gamma_n, pc.gamma_t, pc.mu, s.law.diameter + plan["near_gap"].get<double>());
+      put(o, "pair_style hybrid/overlay gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zero {:.17g}\n",
+          pc.k_n, pc.k_t, pc.gamma_n, pc.gamma_t, pc.mu, s.law.diameter + plan["near_gap"].get<double>());
       o += "pair_coeff * * gran/hooke/history\npair_coeff * * zero\n";
     } else {
       put(o, "pair_style gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1\n", pc.k_n, pc.k_t, pc.gamma_n,
@@ -217,8 +218,8 @@ struct Deck {
          "neigh_modify delay 0 every ${every} check yes\n";
     put(o, "fix gravity all gravity {:.17g} vector 0 0 -1\n", s.gravity);
     bottom_wall(o);
-    put(o, "fix top all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane NULL {:.17g}\n", wc.k_n,
-        wc.k_t, wc.gamma_n, wc.gamma_t, wc.mu, s.top_wall_height);
+    put(o, "fix top all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane NULL {:.17g}\n",
+        wc.k_n, wc.k_t, wc.gamma_n, wc.gamma_t, wc.mu, s.top_wall_height);
     o += "fix integrate all nve/sphere\n"
          "compute rke all erotate/sphere\n"
          "thermo_style custom step time ke c_rke\n"

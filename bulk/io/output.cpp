@@ -27,7 +27,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 EngineDescription describe(const Engine& e) {
-  return {std::string(e.name()), e.integrator(), e.time_step_text(), e.map_integrator(contact::ContactKind::pair),
+  return {std::string(e.name()),
+          e.integrator(),
+          e.time_step_text(),
+          e.map_integrator(contact::ContactKind::pair),
           e.map_integrator(contact::ContactKind::wall),
           [&e](nlohmann::json& summary, double wall_seconds) { e.summarize(summary, wall_seconds); }};
 }
@@ -50,8 +53,13 @@ double sample_interval_taken(const Bed& bed) {
 }  // namespace
 
 RunRecord record_of(const Bed& bed) {
-  return {bed.scene(),         bed.sampler(), bed.contact_log(), bed.clock().time, bed.clock().total_steps,
-          describe(bed.engine()), sample_interval_taken(bed)};
+  return {bed.scene(),
+          bed.sampler(),
+          bed.contact_log(),
+          bed.clock().time,
+          bed.clock().total_steps,
+          describe(bed.engine()),
+          sample_interval_taken(bed)};
 }
 
 void write_outputs(const std::string& dir, const RunRecord& run, const RunInfo& info, const KeptFiles& keep) {
@@ -89,13 +97,13 @@ void claim_output_directory(const std::string& option, const std::string& dir, f
   if (fs::exists(fs::symlink_status(target)) && !fs::is_directory(target))
     throw contact::ParameterError(option, dir, "a directory (" + dir + " exists and is not a directory)");
   if (::access(parent.c_str(), W_OK) != 0)
-    throw contact::ParameterError(option, dir, "a path in a writable directory (" + parent.string() + " is not writable)");
+    throw contact::ParameterError(option, dir,
+                                  "a path in a writable directory (" + parent.string() + " is not writable)");
   fs::path lock_path = target;
   lock_path += ".lock";
   if (!lock.try_lock(lock_path))
-    throw contact::ParameterError(option, dir,
-                                  "a directory no other run is writing (" + lock_path.string() + " is locked by " +
-                                      holder + ")");
+    throw contact::ParameterError(
+        option, dir, "a directory no other run is writing (" + lock_path.string() + " is locked by " + holder + ")");
 }
 
 RunDirectory::RunDirectory(const std::string& dir, bool same_run, bool force) : dir_(dir) {
@@ -103,8 +111,8 @@ RunDirectory::RunDirectory(const std::string& dir, bool same_run, bool force) : 
   claim_output_directory("--out", dir, lock_, "a running stickslip bed");
   files::remove_stray_temporaries(target);
   if (fs::exists(target) && !same_run && !force)
-    throw contact::ParameterError("--out", dir,
-                                  "a new directory: " + dir + " exists (another run's outputs); pass --force to replace it");
+    throw contact::ParameterError(
+        "--out", dir, "a new directory: " + dir + " exists (another run's outputs); pass --force to replace it");
   // The staging directory is created beside DIR: fail now, not after the run, if that cannot be done.
   const fs::path probe = files::make_staging_directory(target);
   std::error_code ec;

@@ -28,7 +28,7 @@ using files::write_file_atomic;
 // beta_table.csv's impact solver).
 struct EngineDescription {
   std::string name, integrator, time_step_text;
-  collision::IntegratorSettings pair_map, wall_map;  // Engine::map_integrator of each contact kind
+  collision::IntegratorSettings pair_map, wall_map;        // Engine::map_integrator of each contact kind
   std::function<void(nlohmann::json&, double)> summarize;  // engine-specific keys (may be empty)
 };
 EngineDescription describe(const Engine& engine);
@@ -107,6 +107,5 @@ class RunDirectory {
   std::string dir_;
   files::FileLock lock_;
 };
-
 
 }  // namespace stickslip::bulk

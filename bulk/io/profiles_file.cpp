@@ -45,7 +45,8 @@ const csv::Columns<Bin>& columns() {
                    [k](Buffer& o, const Bin& b) { general(o, ratio(b.mean.T[k], b.mean.TR[k]), 9); }});
     c.push_back({"T_over_T_R", [](Buffer& o, const Bin& b) { general(o, ratio(mean_T(b.mean), mean_TR(b.mean)), 9); }});
     for (int k = 0; k < 3; ++k)
-      c.push_back({fmt::format("mean_v{}", kAxes[k]), [k](Buffer& o, const Bin& b) { general(o, b.mean.mean_v[k], 6); }});
+      c.push_back(
+          {fmt::format("mean_v{}", kAxes[k]), [k](Buffer& o, const Bin& b) { general(o, b.mean.mean_v[k], 6); }});
     for (int k = 0; k < 3; ++k)
       c.push_back({fmt::format("mean_Omega_{}", kAxes[k]),
                    [k](Buffer& o, const Bin& b) { general(o, b.mean.mean_omega[k], 6); }});
@@ -56,7 +57,7 @@ const csv::Columns<Bin>& columns() {
         if (b.err.count >= 2) general(o, b.err.*field, 4);
       };
     };
-    auto error_of = [](double (ProfileRow::*field)[3], int k) {
+    auto error_of = [](double(ProfileRow::*field)[3], int k) {
       return [field, k](Buffer& o, const Bin& b) {
         if (b.err.count >= 2) general(o, (b.err.*field)[k], 4);
       };
@@ -83,7 +84,8 @@ std::string profiles_csv(const std::string& header, const BedStatistics& st) {
   int last = 0;
   for (int k = 0; k < static_cast<int>(st.profile.size()); ++k)
     if (st.profile[k].count > 0) last = k;
-  for (int k = 0; st.samples > 0 && k <= last; ++k) csv::append_row(p, columns(), Bin{st.profile[k], st.profile_stderr[k]});
+  for (int k = 0; st.samples > 0 && k <= last; ++k)
+    csv::append_row(p, columns(), Bin{st.profile[k], st.profile_stderr[k]});
   return fmt::to_string(p);
 }
 

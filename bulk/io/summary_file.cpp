@@ -85,7 +85,10 @@ std::string summary_json(const RunRecord& run, const RunInfo& info, const RunSta
   j["integrator"] = run.engine.integrator;
   json dts = json::array();
   for (const auto& stg : s.stages)
-    dts.push_back({{"stage", stg.name}, {"dt", s.dt(stg)}, {"steps_per_tc", stg.steps_per_tc}, {"duration", stg.duration},
+    dts.push_back({{"stage", stg.name},
+                   {"dt", s.dt(stg)},
+                   {"steps_per_tc", stg.steps_per_tc},
+                   {"duration", stg.duration},
                    {"sample", stg.sample}});
   j["dt"] = dts;
   j["scene"] = to_json(s);
@@ -99,22 +102,26 @@ std::string summary_json(const RunRecord& run, const RunInfo& info, const RunSta
       "T_o_eq6..8 are the paper's eqs. (6)-(8) with the median binary pair beta",
       "contact quartiles are over recorded binary pair contacts; energies in m U_0^2",
       "regimes two ways: gross_sliding/sticking/stick_slip_fraction from the stick/slip log of each contact; "
-      "beta_*_fraction the paper's classes by beta (sliding beta <= 0, positive = the paper's stick-slip 0 < beta <= 1, "
+      "beta_*_fraction the paper's classes by beta (sliding beta <= 0, positive = the paper's stick-slip 0 < beta <= "
+      "1, "
       "split at beta_sticking_threshold into stick_slip and sticking)",
       "Theta three ways: theta_Q2_ratio_tangential = Q2(E_exch)/Q2(delta_E_tangential), the paper's Fig. 5 "
       "(delta_E_tangential = I/(1+I) (1 - beta^2)/4 |r x G|^2); theta_Q2_ratio_total = Q2(E_exch)/Q2(-delta_E) with "
       "the total loss; theta_q2 = median of the per-contact E_exch/|delta_E|"};
   if (st.samples == 0)
-    j["notes"].push_back("no samples: the sampling stages are shorter than sample_interval (or none samples); "
-                         "every profile statistic is null");
+    j["notes"].push_back(
+        "no samples: the sampling stages are shorter than sample_interval (or none samples); "
+        "every profile statistic is null");
   if (st.samples > 0 && !std::isfinite(st.K))
-    j["notes"].push_back("K is null: KE_R is 0 (no spin variance above the round-off of its sums, e.g. mu = 0 or a lone "
-                         "particle), so the ratio KE_T/KE_R is undefined");
+    j["notes"].push_back(
+        "K is null: KE_R is 0 (no spin variance above the round-off of its sums, e.g. mu = 0 or a lone "
+        "particle), so the ratio KE_T/KE_R is undefined");
   if (st.samples > 0 && st.blocks_used < 2)
     j["notes"].push_back("fewer than two sampling blocks hold samples: every *_stderr is null (undefined)");
   if (!std::isfinite(median_beta))
     j["notes"].push_back("no contacts: no binary pair contact was recorded (max_contact_records = " +
-                         std::to_string(s.max_contact_records) + "), so median_pair_beta, T_o_eq7 and T_o_eq8 are null");
+                         std::to_string(s.max_contact_records) +
+                         "), so median_pair_beta, T_o_eq7 and T_o_eq8 are null");
   if (!(s.base_velocity() > 0))
     j["notes"].push_back("U_0 = 0 (still wall): velocities are in units of sqrt(g d) = 1 instead of U_0");
 

@@ -34,11 +34,11 @@ class BlowUp : public std::runtime_error {
 // uninterrupted and in a restarted run.
 struct RunClock {
   int stage = 0;
-  long step_in_stage = 0;       // quanta done in this stage
+  long step_in_stage = 0;  // quanta done in this stage
   double stage_start_time = 0.0;
-  double time = 0.0;            // stage_start_time + step_in_stage · quantum
-  long total_steps = 0;         // quanta done in the whole run
-  double next_checkpoint = 0.0; // simulated time of the next checkpoint (∞ when none)
+  double time = 0.0;             // stage_start_time + step_in_stage · quantum
+  long total_steps = 0;          // quanta done in the whole run
+  double next_checkpoint = 0.0;  // simulated time of the next checkpoint (∞ when none)
 };
 
 // The time grid of one stage: it lasts `quanta` quanta of `quantum`, samples every
@@ -55,8 +55,8 @@ struct StageGrid {
 class Engine {
  public:
   virtual ~Engine() = default;
-  virtual std::string_view name() const = 0;   // the scene's `engine` value
-  virtual std::string integrator() const = 0;  // how the dynamics is integrated, for every output
+  virtual std::string_view name() const = 0;       // the scene's `engine` value
+  virtual std::string integrator() const = 0;      // how the dynamics is integrated, for every output
   virtual std::string time_step_text() const = 0;  // the time step of every stage, for every output
   // The impact solver whose binary collisions of `kind` this engine's contacts reproduce
   // (beta_table.csv): velocity Verlet at the sampling stage's dt for the soft DEM, the collision

@@ -12,8 +12,8 @@ namespace stickslip::bulk {
 
 struct ContactLog {
   std::vector<ContactRecord> records;
-  long ended = 0;      // contacts that ended in sampling stages (recorded or not)
-  long capacity = 0;   // scene.max_contact_records
+  long ended = 0;     // contacts that ended in sampling stages (recorded or not)
+  long capacity = 0;  // scene.max_contact_records
 
   // Counts one ended contact; true if its record is to be kept (then call keep()).
   bool count_ended() {

@@ -16,7 +16,8 @@ namespace {
 Vec3 in_frame(const Vec3& v, const Vec3& n, const Vec3& k, const Vec3& b) { return {dot(v, n), dot(v, k), dot(v, b)}; }
 
 collision::BodyState rotate(const collision::BodyState& s, const Vec3& n, const Vec3& k, const Vec3& b) {
-  return {in_frame(s.v_i, n, k, b), in_frame(s.v_j, n, k, b), in_frame(s.omega_i, n, k, b), in_frame(s.omega_j, n, k, b)};
+  return {in_frame(s.v_i, n, k, b), in_frame(s.v_j, n, k, b), in_frame(s.omega_i, n, k, b),
+          in_frame(s.omega_j, n, k, b)};
 }
 }  // namespace
 
@@ -98,7 +99,8 @@ csv::Columns<ContactRecord> contact_columns() {
   csv::Columns<R> c = {
       {"i", [](Buffer& o, const R& r) { csv::integer(o, r.i); }},
       {"j", [](Buffer& o, const R& r) { csv::integer(o, r.j); }},
-      {"kind", [](Buffer& o, const R& r) { csv::text(o, r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall")); }},
+      {"kind", [](Buffer& o,
+                  const R& r) { csv::text(o, r.j >= 0 ? "pair" : (r.j == kBottomWall ? "bottom_wall" : "top_wall")); }},
       {"t_start", [](Buffer& o, const R& r) { csv::general(o, r.t_start, 9); }},
       {"t_end", [](Buffer& o, const R& r) { csv::general(o, r.t_end, 9); }},
       {"nx", [](Buffer& o, const R& r) { csv::general(o, r.normal.x, 9); }},

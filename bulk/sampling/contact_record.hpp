@@ -19,31 +19,31 @@ inline constexpr int kBottomWall = -1;
 inline constexpr int kTopWall = -2;
 
 struct ContactRecord {
-  int i = 0, j = 0;            // j = kBottomWall / kTopWall for a wall contact
+  int i = 0, j = 0;  // j = kBottomWall / kTopWall for a wall contact
   double t_start = 0.0, t_end = 0.0;
-  Vec3 normal;                 // n̂ at the first step
-  collision::BodyState pre;    // lab frame (wall contacts: relative to the wall)
+  Vec3 normal;               // n̂ at the first step
+  collision::BodyState pre;  // lab frame (wall contacts: relative to the wall)
   collision::BodyState post;
-  bool binary = true;          // no other contact of i or j overlapped it in time
+  bool binary = true;  // no other contact of i or j overlapped it in time
   collision::Regime regime = collision::Regime::gross_sliding;
   double sliding_fraction = 0.0;
   // Outcome (measure_outcome). Energies in the paper's units m U_0² (velocities v/U_0).
   double impact_angle_deg = 0.0;  // tan γ = |v_s|/|v_n|
   double e_n = 0.0, beta = 0.0;
-  double delta_E = 0.0;           // ΔE, post − pre kinetic energy (≤ 0)
-  double exchange = 0.0;          // E_exch = η₂ |Ω_ij · (n̂ × G)|
-  double theta = 0.0;             // Θ = E_exch/|ΔE|
+  double delta_E = 0.0;             // ΔE, post − pre kinetic energy (≤ 0)
+  double exchange = 0.0;            // E_exch = η₂ |Ω_ij · (n̂ × G)|
+  double theta = 0.0;               // Θ = E_exch/|ΔE|
   double delta_E_tangential = 0.0;  // the paper's Fig. 5a ΔE: (Î/(1+Î))(1 − β²)/4 |r̂ × G|² (pair), ≥ 0
   double delta_translational = 0.0, delta_rotational = 0.0;
-  double speed = 0.0;             // |G| of the pre-collision contact point [√(gd)]
+  double speed = 0.0;  // |G| of the pre-collision contact point [√(gd)]
 };
 
 // A contact in progress.
 struct ActiveContact {
   ContactRecord rec;
-  Vec3 slip_direction;            // k̂ of the pre-collision slip
+  Vec3 slip_direction;  // k̂ of the pre-collision slip
   std::vector<collision::ContactPhase> phases;
-  double repulsive_end = 0.0;     // time into the contact at which F_n turned attractive
+  double repulsive_end = 0.0;  // time into the contact at which F_n turned attractive
   bool slip_reversed = false;
   double slip_reversal_time = 0.0;
   long steps = 0;

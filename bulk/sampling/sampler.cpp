@@ -13,7 +13,9 @@
 
 namespace stickslip::bulk {
 
-int profile_bins(const Scene& s) { return static_cast<int>(std::ceil((s.top_wall_height - s.wall_min()) / s.bin_width)) + 1; }
+int profile_bins(const Scene& s) {
+  return static_cast<int>(std::ceil((s.top_wall_height - s.wall_min()) / s.bin_width)) + 1;
+}
 
 SampleUnits sample_units(const Scene& s) {
   const double u0 = s.velocity_unit();
@@ -65,8 +67,8 @@ void Sampler::add_sums(int block, const std::vector<double>& bin_sums, const dou
   for (int k = 0; k < 3; ++k) tot[k] += totals[k];
 }
 
-void Sampler::add(const std::vector<Vec3>& position, const std::vector<Vec3>& velocity,
-                  const std::vector<Vec3>& omega, double z_wall) {
+void Sampler::add(const std::vector<Vec3>& position, const std::vector<Vec3>& velocity, const std::vector<Vec3>& omega,
+                  double z_wall) {
   const int block = begin_sample();
   const double inv_u0 = units_.inv_u0, spin_scale = units_.spin_scale;
   double* tot = &state_.totals[static_cast<std::size_t>(block) * 3];
@@ -129,7 +131,7 @@ std::vector<ProfileRow> profile_of(const Sampler& s, const Scene& scene, int blo
       const double* a = s.at(b, k);
       for (int f = 0; f < kBinFields; ++f) sum[f] += a[f];
     }
-    rows[k] = row_from(sum.data(), (k + 0.5) * s.bin_width()  /* bin centre above the wall */, samples, scene);
+    rows[k] = row_from(sum.data(), (k + 0.5) * s.bin_width() /* bin centre above the wall */, samples, scene);
   }
   return rows;
 }
@@ -202,10 +204,9 @@ std::vector<ProfileRow> profile_errors(const std::vector<std::vector<ProfileRow>
   std::vector<ProfileRow> err(all.size());
   constexpr int kFields = 13;
   auto fields = [](ProfileRow& r) {
-    return std::array<double*, kFields>{&r.volume_fraction, &r.T[0],          &r.T[1],          &r.T[2],
-                                        &r.TR[0],           &r.TR[1],         &r.TR[2],         &r.mean_v[0],
-                                        &r.mean_v[1],       &r.mean_v[2],     &r.mean_omega[0], &r.mean_omega[1],
-                                        &r.mean_omega[2]};
+    return std::array<double*, kFields>{
+        &r.volume_fraction, &r.T[0],      &r.T[1],      &r.T[2],          &r.TR[0],         &r.TR[1],        &r.TR[2],
+        &r.mean_v[0],       &r.mean_v[1], &r.mean_v[2], &r.mean_omega[0], &r.mean_omega[1], &r.mean_omega[2]};
   };
   for (std::size_t bin = 0; bin < all.size(); ++bin) {
     err[bin].z = all[bin].z;
@@ -242,10 +243,10 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
   for (std::size_t k = 0; k < st.profile.size(); ++k) st.profile_stderr[k].z = st.profile[k].z;
   if (s.samples() == 0) {  // nothing measured: every statistic undefined (null in summary.json)
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    for (double* v : {&st.bed_height, &st.KE_T, &st.KE_T_stderr, &st.KE_R, &st.KE_R_stderr, &st.K, &st.K_stderr,
-                      &st.K_number_weighted, &st.K_number_weighted_stderr, &st.T_o_fit, &st.T_o_fit_stderr,
-                      &st.T_o_fit_counting_stderr,
-                      &st.fit_z_min, &st.fit_z_max, &st.T_o_eq7, &st.T_o_eq8, &st.T_Ro_over_T_o})
+    for (double* v :
+         {&st.bed_height, &st.KE_T, &st.KE_T_stderr, &st.KE_R, &st.KE_R_stderr, &st.K, &st.K_stderr,
+          &st.K_number_weighted, &st.K_number_weighted_stderr, &st.T_o_fit, &st.T_o_fit_stderr,
+          &st.T_o_fit_counting_stderr, &st.fit_z_min, &st.fit_z_max, &st.T_o_eq7, &st.T_o_eq8, &st.T_Ro_over_T_o})
       *v = nan;
     const double u0 = scene.base_velocity(), e = scene.law.e_n;
     st.T_o_eq6 = std::sqrt(2.0) * u0 * u0 / (std::numbers::pi * scene.number_density * (1.0 - e * e));
@@ -377,9 +378,15 @@ ContactStatistics contact_statistics(const std::vector<ContactRecord>& records, 
     for (int k = 0; k < 4; ++k)
       if (r.beta >= kBetaStickingThresholds[k]) ++beta_at[k];
     switch (r.regime) {
-      case collision::Regime::gross_sliding: ++gross; break;
-      case collision::Regime::sticking: ++stick; break;
-      case collision::Regime::stick_slip: ++slip; break;
+      case collision::Regime::gross_sliding:
+        ++gross;
+        break;
+      case collision::Regime::sticking:
+        ++stick;
+        break;
+      case collision::Regime::stick_slip:
+        ++slip;
+        break;
     }
   }
   quartiles(de, cs.q[0]);

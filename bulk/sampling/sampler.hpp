@@ -83,7 +83,7 @@ class Sampler {
   const SampleUnits& units() const { return units_; }
   long samples() const { return state_.samples; }
   const std::vector<long>& block_samples() const { return state_.block_samples; }
-  const std::vector<double>& sums() const { return state_.acc; }      // [block][bin][field]
+  const std::vector<double>& sums() const { return state_.acc; }       // [block][bin][field]
   const std::vector<double>& totals() const { return state_.totals; }  // [block][3]
   const double* at(int block, int bin) const {
     return &state_.acc[(static_cast<std::size_t>(block) * bins_ + bin) * kBinFields];
@@ -116,8 +116,8 @@ class Sampler {
 };
 
 struct ProfileRow {
-  double z = 0.0;          // bin centre, from the vibrating base [d]
-  double count = 0.0;      // particle-samples in the bin
+  double z = 0.0;            // bin centre, from the vibrating base [d]
+  double count = 0.0;        // particle-samples in the bin
   double T[3] = {0, 0, 0};   // T_i = ½⟨(v_i − ⟨v_i⟩)²⟩, v in U_0
   double TR[3] = {0, 0, 0};  // T_R,i = (Î/2)⟨(Ω_i − ⟨Ω_i⟩)²⟩, Ω = dω/(2U_0)
   double mean_v[3] = {0, 0, 0};
@@ -133,19 +133,19 @@ struct BedStatistics {
   long samples = 0;
   int blocks_used = 0;
   double sampled_time = 0.0;
-  double bed_height = 0.0;              // h of the height averages
-  double KE_T = 0, KE_T_stderr = 0;     // (1/h)∫(T_x + T_y + T_z) dz
-  double KE_R = 0, KE_R_stderr = 0;     // (1/h)∫(T_R,x + T_R,y + T_R,z) dz
-  double K = 0, K_stderr = 0;           // KE_T/KE_R
+  double bed_height = 0.0;                                     // h of the height averages
+  double KE_T = 0, KE_T_stderr = 0;                            // (1/h)∫(T_x + T_y + T_z) dz
+  double KE_R = 0, KE_R_stderr = 0;                            // (1/h)∫(T_R,x + T_R,y + T_R,z) dz
+  double K = 0, K_stderr = 0;                                  // KE_T/KE_R
   double K_number_weighted = 0, K_number_weighted_stderr = 0;  // Σ½|v|²/Σ(Î/2)|Ω|² over particles
   // T_o (dimensional, g d units; = ⟨v_z²⟩ of the barometric tail) from ln φ = c − g z/T_o.
   // T_o_fit_stderr: over the sampling blocks (holds the time correlation of the samples);
   // T_o_fit_counting_stderr: from the weighted fit's covariance, as if every sample were
   // independent (a lower bound in a bed; the error of independent draws).
   double T_o_fit = 0, T_o_fit_stderr = 0, T_o_fit_counting_stderr = 0, fit_z_min = 0, fit_z_max = 0;
-  double T_o_eq6 = 0;   // √2 U_0²/(π Nd²(1 − e_n²))
-  double T_o_eq7 = 0;   // √2 U_0²/(π Nd²[(1 − e_n²) + (1 − β²)]), β = median binary pair β
-  double T_o_eq8 = 0;   // with Î/(1+Î)(1 − β²) + (T_R,o/T_o)(1 − β²)/(1+Î)
+  double T_o_eq6 = 0;        // √2 U_0²/(π Nd²(1 − e_n²))
+  double T_o_eq7 = 0;        // √2 U_0²/(π Nd²[(1 − e_n²) + (1 − β²)]), β = median binary pair β
+  double T_o_eq8 = 0;        // with Î/(1+Î)(1 − β²) + (T_R,o/T_o)(1 − β²)/(1+Î)
   double T_Ro_over_T_o = 0;  // count-weighted mean of T_R/T over the fit range
 };
 
@@ -158,11 +158,11 @@ inline constexpr double kBetaStickingThreshold = 0.9;
 inline constexpr double kBetaStickingThresholds[4] = {0.8, 0.9, 0.95, 0.99};
 
 struct ContactStatistics {
-  long contacts = 0;             // all contacts that ended in sampling stages
-  long recorded = 0;             // those with a record (≤ max_contact_records)
+  long contacts = 0;  // all contacts that ended in sampling stages
+  long recorded = 0;  // those with a record (≤ max_contact_records)
   long binary = 0;
-  double q[4][3] = {};           // quartiles (Q1, Q2, Q3) of ΔE, E_exch, Θ, β over binary pair contacts
-  double q_tangential[3] = {};   // quartiles of the paper's Fig. 5a ΔE (ContactRecord::delta_E_tangential)
+  double q[4][3] = {};          // quartiles (Q1, Q2, Q3) of ΔE, E_exch, Θ, β over binary pair contacts
+  double q_tangential[3] = {};  // quartiles of the paper's Fig. 5a ΔE (ContactRecord::delta_E_tangential)
   // Mechanical regime from the stick/slip log of the contact (binary pair contacts).
   double gross_sliding_fraction = 0, sticking_fraction = 0, stick_slip_fraction = 0;
   // The paper's classes by β (binary pair contacts): β ≤ 0; β > 0 (the paper's stick-slip, sticking

@@ -24,15 +24,11 @@ namespace stickslip::bulk {
 using contact::ParameterError;
 using nlohmann::json;
 
-long Scene::particle_count() const {
-  return std::lround(number_density * base_length * base_length);
-}
+long Scene::particle_count() const { return std::lround(number_density * base_length * base_length); }
 
 double Scene::base_velocity() const { return 2.0 * std::numbers::pi * amplitude * frequency; }
 
-double Scene::contact_time() const {
-  return contact::timescales(law, tc_contact).contact_duration(law.end_rule);
-}
+double Scene::contact_time() const { return contact::timescales(law, tc_contact).contact_duration(law.end_rule); }
 
 contact::ContactCoefficients Scene::coefficients(contact::ContactKind kind) const {
   contact::ContactCoefficients c = contact::coefficients(law, kind);
@@ -185,14 +181,21 @@ auto scene_enum(const EnumName<E> (&names)[N]) {
 
 const std::vector<Field<Scene>>& top_fields() {
   static const std::vector<Field<Scene>> fields = {
-      value_field<Scene>("number_density", [](auto& s) -> auto& { return s.number_density; }),
-      value_field<Scene>("base_length", [](auto& s) -> auto& { return s.base_length; }),
-      value_field<Scene>("amplitude", [](auto& s) -> auto& { return s.amplitude; }),
-      value_field<Scene>("frequency", [](auto& s) -> auto& { return s.frequency; }),
-      enum_field<Scene>("wall_motion", [](auto& s) -> auto& { return s.wall_motion; },
-                        [](WallMotion m) { return to_string(m); }, scene_enum(kWallMotions)),
-      value_field<Scene>("top_wall_height", [](auto& s) -> auto& { return s.top_wall_height; }),
-      value_field<Scene>("gravity", [](auto& s) -> auto& { return s.gravity; }),
+      value_field<Scene>(
+          "number_density", [](auto& s) -> auto& { return s.number_density; }),
+      value_field<Scene>(
+          "base_length", [](auto& s) -> auto& { return s.base_length; }),
+      value_field<Scene>(
+          "amplitude", [](auto& s) -> auto& { return s.amplitude; }),
+      value_field<Scene>(
+          "frequency", [](auto& s) -> auto& { return s.frequency; }),
+      enum_field<Scene>(
+          "wall_motion", [](auto& s) -> auto& { return s.wall_motion; }, [](WallMotion m) { return to_string(m); },
+          scene_enum(kWallMotions)),
+      value_field<Scene>(
+          "top_wall_height", [](auto& s) -> auto& { return s.top_wall_height; }),
+      value_field<Scene>(
+          "gravity", [](auto& s) -> auto& { return s.gravity; }),
   };
   return fields;
 }
@@ -200,34 +203,52 @@ const std::vector<Field<Scene>>& top_fields() {
 // The keys after "law" and before "stages", and those after "stages".
 const std::vector<Field<Scene>>& engine_fields() {
   static const std::vector<Field<Scene>> fields = {
-      enum_field<Scene>("tc_contact", [](auto& s) -> auto& { return s.tc_contact; },
-                        [](contact::ContactKind k) { return contact::to_string(k); },
-                        [](const std::string& t) { return contact::contact_kind_from_string(t); }),
-      enum_field<Scene>("engine", [](auto& s) -> auto& { return s.engine; }, [](EngineKind e) { return to_string(e); },
-                        scene_enum(kEngines)),
-      enum_field<Scene>("event_map", [](auto& s) -> auto& { return s.event_map; },
-                        [](EventMap m) { return to_string(m); }, scene_enum(kEventMaps)),
-      value_field<Scene>("event_map_steps_per_tc", [](auto& s) -> auto& { return s.event_map_steps_per_tc; }),
-      value_field<Scene>("event_table", [](auto& s) -> auto& { return s.event_table; }),
+      enum_field<Scene>(
+          "tc_contact", [](auto& s) -> auto& { return s.tc_contact; },
+          [](contact::ContactKind k) { return contact::to_string(k); },
+          [](const std::string& t) { return contact::contact_kind_from_string(t); }),
+      enum_field<Scene>(
+          "engine", [](auto& s) -> auto& { return s.engine; }, [](EngineKind e) { return to_string(e); },
+          scene_enum(kEngines)),
+      enum_field<Scene>(
+          "event_map", [](auto& s) -> auto& { return s.event_map; }, [](EventMap m) { return to_string(m); },
+          scene_enum(kEventMaps)),
+      value_field<Scene>(
+          "event_map_steps_per_tc", [](auto& s) -> auto& { return s.event_map_steps_per_tc; }),
+      value_field<Scene>(
+          "event_table", [](auto& s) -> auto& { return s.event_table; }),
   };
   return fields;
 }
 
 const std::vector<Field<Scene>>& sampling_fields() {
   static const std::vector<Field<Scene>> fields = {
-      value_field<Scene>("sample_interval", [](auto& s) -> auto& { return s.sample_interval; }),
-      value_field<Scene>("bin_width", [](auto& s) -> auto& { return s.bin_width; }),
-      value_field<Scene>("blocks", [](auto& s) -> auto& { return s.blocks; }),
-      value_field<Scene>("bed_height", [](auto& s) -> auto& { return s.bed_height; }),
-      value_field<Scene>("fit_min_fraction", [](auto& s) -> auto& { return s.fit_min_fraction; }),
-      value_field<Scene>("fit_min_count", [](auto& s) -> auto& { return s.fit_min_count; }),
-      value_field<Scene>("max_contact_records", [](auto& s) -> auto& { return s.max_contact_records; }),
-      value_field<Scene>("seed", [](auto& s) -> auto& { return s.seed; }),
-      value_field<Scene>("initial_spacing", [](auto& s) -> auto& { return s.initial_spacing; }),
-      value_field<Scene>("initial_speed", [](auto& s) -> auto& { return s.initial_speed; }),
-      value_field<Scene>("initial_energy_ratio", [](auto& s) -> auto& { return s.initial_energy_ratio; }),
-      value_field<Scene>("skin", [](auto& s) -> auto& { return s.skin; }),
-      value_field<Scene>("checkpoint_interval", [](auto& s) -> auto& { return s.checkpoint_interval; }),
+      value_field<Scene>(
+          "sample_interval", [](auto& s) -> auto& { return s.sample_interval; }),
+      value_field<Scene>(
+          "bin_width", [](auto& s) -> auto& { return s.bin_width; }),
+      value_field<Scene>(
+          "blocks", [](auto& s) -> auto& { return s.blocks; }),
+      value_field<Scene>(
+          "bed_height", [](auto& s) -> auto& { return s.bed_height; }),
+      value_field<Scene>(
+          "fit_min_fraction", [](auto& s) -> auto& { return s.fit_min_fraction; }),
+      value_field<Scene>(
+          "fit_min_count", [](auto& s) -> auto& { return s.fit_min_count; }),
+      value_field<Scene>(
+          "max_contact_records", [](auto& s) -> auto& { return s.max_contact_records; }),
+      value_field<Scene>(
+          "seed", [](auto& s) -> auto& { return s.seed; }),
+      value_field<Scene>(
+          "initial_spacing", [](auto& s) -> auto& { return s.initial_spacing; }),
+      value_field<Scene>(
+          "initial_speed", [](auto& s) -> auto& { return s.initial_speed; }),
+      value_field<Scene>(
+          "initial_energy_ratio", [](auto& s) -> auto& { return s.initial_energy_ratio; }),
+      value_field<Scene>(
+          "skin", [](auto& s) -> auto& { return s.skin; }),
+      value_field<Scene>(
+          "checkpoint_interval", [](auto& s) -> auto& { return s.checkpoint_interval; }),
   };
   return fields;
 }
@@ -235,31 +256,46 @@ const std::vector<Field<Scene>>& sampling_fields() {
 // The keys of "law" (γ_n of the wall is the scene's, the rest the contact law's).
 const std::vector<Field<Scene>>& law_fields() {
   static const std::vector<Field<Scene>> fields = {
-      value_field<Scene>("k_n", [](auto& s) -> auto& { return s.law.k_n; }),
-      value_field<Scene>("kappa", [](auto& s) -> auto& { return s.law.kappa; }),
-      value_field<Scene>("e_n", [](auto& s) -> auto& { return s.law.e_n; }),
-      value_field<Scene>("mu", [](auto& s) -> auto& { return s.law.mu; }),
-      value_field<Scene>("gamma_t_ratio", [](auto& s) -> auto& { return s.law.gamma_t_ratio; }),
-      enum_field<Scene>("end_rule", [](auto& s) -> auto& { return s.law.end_rule; },
-                        [](contact::EndRule r) { return contact::to_string(r); },
-                        [](const std::string& t) { return contact::end_rule_from_string(t); }),
-      enum_field<Scene>("damping_input", [](auto& s) -> auto& { return s.law.damping_input; },
-                        [](contact::DampingInput d) { return contact::to_string(d); },
-                        [](const std::string& t) { return contact::damping_input_from_string(t); }),
-      value_field<Scene>("gamma_n", [](auto& s) -> auto& { return s.law.gamma_n; }),
-      value_field<Scene>("gamma_n_wall", [](auto& s) -> auto& { return s.gamma_n_wall; }),
-      value_field<Scene>("mass", [](auto& s) -> auto& { return s.law.mass; }),
-      value_field<Scene>("diameter", [](auto& s) -> auto& { return s.law.diameter; }),
+      value_field<Scene>(
+          "k_n", [](auto& s) -> auto& { return s.law.k_n; }),
+      value_field<Scene>(
+          "kappa", [](auto& s) -> auto& { return s.law.kappa; }),
+      value_field<Scene>(
+          "e_n", [](auto& s) -> auto& { return s.law.e_n; }),
+      value_field<Scene>(
+          "mu", [](auto& s) -> auto& { return s.law.mu; }),
+      value_field<Scene>(
+          "gamma_t_ratio", [](auto& s) -> auto& { return s.law.gamma_t_ratio; }),
+      enum_field<Scene>(
+          "end_rule", [](auto& s) -> auto& { return s.law.end_rule; },
+          [](contact::EndRule r) { return contact::to_string(r); },
+          [](const std::string& t) { return contact::end_rule_from_string(t); }),
+      enum_field<Scene>(
+          "damping_input", [](auto& s) -> auto& { return s.law.damping_input; },
+          [](contact::DampingInput d) { return contact::to_string(d); },
+          [](const std::string& t) { return contact::damping_input_from_string(t); }),
+      value_field<Scene>(
+          "gamma_n", [](auto& s) -> auto& { return s.law.gamma_n; }),
+      value_field<Scene>(
+          "gamma_n_wall", [](auto& s) -> auto& { return s.gamma_n_wall; }),
+      value_field<Scene>(
+          "mass", [](auto& s) -> auto& { return s.law.mass; }),
+      value_field<Scene>(
+          "diameter", [](auto& s) -> auto& { return s.law.diameter; }),
   };
   return fields;
 }
 
 const std::vector<Field<Stage>>& stage_fields() {
   static const std::vector<Field<Stage>> fields = {
-      value_field<Stage>("name", [](auto& s) -> auto& { return s.name; }),
-      value_field<Stage>("duration", [](auto& s) -> auto& { return s.duration; }),
-      value_field<Stage>("steps_per_tc", [](auto& s) -> auto& { return s.steps_per_tc; }),
-      value_field<Stage>("sample", [](auto& s) -> auto& { return s.sample; }),
+      value_field<Stage>(
+          "name", [](auto& s) -> auto& { return s.name; }),
+      value_field<Stage>(
+          "duration", [](auto& s) -> auto& { return s.duration; }),
+      value_field<Stage>(
+          "steps_per_tc", [](auto& s) -> auto& { return s.steps_per_tc; }),
+      value_field<Stage>(
+          "sample", [](auto& s) -> auto& { return s.sample; }),
   };
   return fields;
 }
@@ -325,7 +361,8 @@ Scene scene_from_json(const json& j) {
 
 Scene load_scene(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ParameterError("scene", path, "a JSON scene file (this is a directory)");
+  if (std::filesystem::is_directory(path, ec))
+    throw ParameterError("scene", path, "a JSON scene file (this is a directory)");
   std::ifstream in(path);
   if (!in) throw ParameterError("scene", path, "a readable JSON scene file");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -367,7 +404,8 @@ void apply_setting(json& scene_json, const std::string& assignment) {
                std::stoul(p) < node->size()) {
       next = &(*node)[std::stoul(p)];
     }
-    if (!next) throw ParameterError(key, text, "a known scene key (see bulk/README.md or bulk/scene/scenes/default.json)");
+    if (!next)
+      throw ParameterError(key, text, "a known scene key (see bulk/README.md or bulk/scene/scenes/default.json)");
     node = next;
   }
   if (node->is_number() && !value.is_number()) throw ParameterError(key, text, "a number");
@@ -399,10 +437,10 @@ void validate_step_count(const Scene& s, std::size_t i) {
   if (st.duration <= 0) return;
   const double dt = s.dt(st), steps = st.duration / dt;
   if (steps >= 0.5 && steps <= kMaxStageSteps) return;
-  const std::string text =
-      fmt::format("a contact time t_c = {:.3g} that makes stage {} ({}, duration {:g}) {:.3g} steps of dt = t_c/{:g}; "
-                  "the soft engine needs [1, {:.0e}] steps per stage",
-                  s.contact_time(), i, st.name, st.duration, steps, st.steps_per_tc, kMaxStageSteps);
+  const std::string text = fmt::format(
+      "a contact time t_c = {:.3g} that makes stage {} ({}, duration {:g}) {:.3g} steps of dt = t_c/{:g}; "
+      "the soft engine needs [1, {:.0e}] steps per stage",
+      s.contact_time(), i, st.name, st.duration, steps, st.steps_per_tc, kMaxStageSteps);
   throw ParameterError("law.k_n", s.law.k_n, text);
 }
 
@@ -429,7 +467,8 @@ void validate_event_engine(const Scene& s) {
     if (s.stages[i].duration / s.sample_interval > kMaxEventIntervals)
       throw ParameterError("sample_interval", s.sample_interval,
                            ">= duration/1e8 = " + ParameterError::format(s.stages[i].duration / kMaxEventIntervals) +
-                               " with engine = event (stage " + std::to_string(i) + " would take duration/sample_interval "
+                               " with engine = event (stage " + std::to_string(i) +
+                               " would take duration/sample_interval "
                                "intervals, each a sample of every particle)");
 }
 
@@ -495,9 +534,9 @@ void validate(const Scene& s, std::size_t first_stepped_stage) {
   validate_initial_energy(s);
   if (s.stages.empty()) throw ParameterError("stages", "[]", "at least one stage");
   // The explicit stability limit of velocity Verlet on one pair and one wall contact, damping
-  // included, and the bound below which a contact still ends (collision::verlet_max_dt, the impact solver's limit): dt = t_c/N below it.
-  // It is a single contact's limit; a particle pressed by several contacts at once has faster
-  // modes, which the run's blow-up checks catch (Bed::run, SoftEngine).
+  // included, and the bound below which a contact still ends (collision::verlet_max_dt, the impact solver's limit): dt
+  // = t_c/N below it. It is a single contact's limit; a particle pressed by several contacts at once has faster modes,
+  // which the run's blow-up checks catch (Bed::run, SoftEngine).
   if (s.engine == EngineKind::event) validate_event_engine(s);
   const double dt_stable = std::min(collision::verlet_max_dt(s.coefficients(contact::ContactKind::pair)),
                                     collision::verlet_max_dt(s.coefficients(contact::ContactKind::wall)));

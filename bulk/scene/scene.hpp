@@ -38,9 +38,9 @@ inline double wall_velocity(WallMotion m, double amplitude, double frequency, do
 // One stage of the stage plan: run `duration` at dt = t_c/steps_per_tc, sampling or not.
 struct Stage {
   std::string name = "sample";
-  double duration = 1.0;       // simulated time [√(d/g)]
-  double steps_per_tc = 100.0; // dt = t_c / steps_per_tc
-  bool sample = true;          // accumulate profiles and record contacts in this stage
+  double duration = 1.0;        // simulated time [√(d/g)]
+  double steps_per_tc = 100.0;  // dt = t_c / steps_per_tc
+  bool sample = true;           // accumulate profiles and record contacts in this stage
 };
 
 struct Scene {
@@ -64,21 +64,21 @@ struct Scene {
   double event_map_steps_per_tc = 100.0;     // ... at dt = t_c/N (t_c of tc_contact: the DEM's own step)
   std::string event_table;                   // a table CSV to read the map from; empty: built at start
 
-  std::vector<Stage> stages;   // the stage plan; default: equilibrate at t_c/10, sample at t_c/100
+  std::vector<Stage> stages;  // the stage plan; default: equilibrate at t_c/10, sample at t_c/100
 
   // Sampling.
-  double sample_interval = 0.01;  // simulated time between samples
-  double bin_width = 0.5;         // profile bin [d], z from the vibrating base
-  int blocks = 10;                // blocks for the block-averaged standard errors
-  double bed_height = 0.0;        // h of KE_T, KE_R; 0: the height below which 99% of samples lie
-  double fit_min_fraction = 0.3;  // T_o fit starts where φ falls below this fraction of its peak
-  long fit_min_count = 50;        // ... and stops at the last bin with this many samples
+  double sample_interval = 0.01;     // simulated time between samples
+  double bin_width = 0.5;            // profile bin [d], z from the vibrating base
+  int blocks = 10;                   // blocks for the block-averaged standard errors
+  double bed_height = 0.0;           // h of KE_T, KE_R; 0: the height below which 99% of samples lie
+  double fit_min_fraction = 0.3;     // T_o fit starts where φ falls below this fraction of its peak
+  long fit_min_count = 50;           // ... and stops at the last bin with this many samples
   long max_contact_records = 50000;  // contacts stored for contacts.csv (all are counted)
 
   // Initial state.
   std::uint64_t seed = 1;
-  double initial_spacing = 1.5;     // lattice spacing of the initial placement [d]
-  double initial_speed = 1.0;       // rms speed of the initial velocities [U_0]
+  double initial_spacing = 1.5;       // lattice spacing of the initial placement [d]
+  double initial_speed = 1.0;         // rms speed of the initial velocities [U_0]
   double initial_energy_ratio = 1.0;  // K_o = KE_T/KE_R at t = 0 (ignored when μ = 0: no rotation)
 
   // Neighbour search.
@@ -88,16 +88,16 @@ struct Scene {
   double checkpoint_interval = 0.0;  // simulated time between checkpoints; 0: only at the end
 
   long particle_count() const;
-  double base_velocity() const;   // U_0 = 2πAf
-  double dt(const Stage& s) const;    // t_c/steps_per_tc of tc_contact
-  double contact_time() const;    // t_c of tc_contact and the end rule
+  double base_velocity() const;     // U_0 = 2πAf
+  double dt(const Stage& s) const;  // t_c/steps_per_tc of tc_contact
+  double contact_time() const;      // t_c of tc_contact and the end rule
   // The law's coefficients of one contact kind; the wall's take gamma_n_wall when it is given.
   contact::ContactCoefficients coefficients(contact::ContactKind kind) const;
   // The velocity unit of the outputs: U_0, or √(g d) = 1 for a still wall (U_0 = 0).
   double velocity_unit() const;
   double wall_position(double t) const;
   double wall_velocity(double t) const;
-  double wall_min() const;        // lowest and highest wall positions over a period
+  double wall_min() const;  // lowest and highest wall positions over a period
   double wall_max() const;
   double total_time() const;
 };

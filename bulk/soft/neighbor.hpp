@@ -22,13 +22,13 @@ enum TouchState : std::uint8_t {
 };
 
 struct PairList {
-  std::vector<int> offsets;       // entries of i: [offsets[i], offsets[i+1])
-  std::vector<int> owner;         // i of each entry
-  std::vector<int> partner;       // j > i, ascending within each i
-  std::vector<Vec3> shift;        // periodic image: r_i − r_j + shift is the separation of the pair
-  std::vector<Vec3> history;      // tangential spring ξ of the contact (zero while apart)
+  std::vector<int> offsets;   // entries of i: [offsets[i], offsets[i+1])
+  std::vector<int> owner;     // i of each entry
+  std::vector<int> partner;   // j > i, ascending within each i
+  std::vector<Vec3> shift;    // periodic image: r_i − r_j + shift is the separation of the pair
+  std::vector<Vec3> history;  // tangential spring ξ of the contact (zero while apart)
   std::vector<std::uint8_t> touch;
-  std::vector<int> record;        // active contact record, −1 if none
+  std::vector<int> record;  // active contact record, −1 if none
   std::size_t size() const { return partner.size(); }
 };
 
@@ -36,7 +36,7 @@ struct NeighborSearch {
   double base_length = 0.0;
   double cutoff = 0.0;  // d + skin
   double skin = 0.0;
-  int columns = 0;      // per side
+  int columns = 0;  // per side
 
   // Builds the list for `position` (x, y already wrapped into [0, L)), carrying the per-pair
   // state of `old` over to the same pairs. Deterministic: depends only on the positions.

@@ -51,14 +51,15 @@ StageGrid SoftEngine::grid(int stage) const {
 
 namespace {
 std::string blow_up_cause(const Scene& s) {
-  return fmt::format("; likely cause: the step is too large for k_n = {:g} (steps_per_tc too small) or k_n is too "
-                     "small for these impact speeds (overlap ~ v_n/omega_0)",
-                     s.law.k_n);
+  return fmt::format(
+      "; likely cause: the step is too large for k_n = {:g} (steps_per_tc too small) or k_n is too "
+      "small for these impact speeds (overlap ~ v_n/omega_0)",
+      s.law.k_n);
 }
 }  // namespace
 
 void SoftEngine::report_deep_overlap() const {
-  const std::string other = deep_overlap_j_ >= 0            ? fmt::format("particle {}", deep_overlap_j_)
+  const std::string other = deep_overlap_j_ >= 0             ? fmt::format("particle {}", deep_overlap_j_)
                             : deep_overlap_j_ == kBottomWall ? std::string("the bottom wall")
                                                              : std::string("the top wall");
   throw BlowUp(fmt::format("the bed blew up at t = {:.9g}: particle {} overlaps {} by {:.4g} d (more than {:g} d){}",
@@ -84,10 +85,10 @@ void SoftEngine::check_positions(double t) const {
   for (int i = 0; i < n_; ++i) {
     const Vec3& x = x_[i];
     if (std::isfinite(x.x) && std::isfinite(x.y) && x.z >= z_lo && x.z <= z_hi) continue;
-    throw BlowUp(fmt::format("the bed blew up at t = {:.9g}: particle {} is at ({:g}, {:g}, {:g}), {}{}", t, i, x.x, x.y,
-                             x.z,
-                             std::isfinite(x.x + x.y + x.z) ? "outside the box between the walls" : "not a finite position",
-                             blow_up_cause(scene_)));
+    throw BlowUp(
+        fmt::format("the bed blew up at t = {:.9g}: particle {} is at ({:g}, {:g}, {:g}), {}{}", t, i, x.x, x.y, x.z,
+                    std::isfinite(x.x + x.y + x.z) ? "outside the box between the walls" : "not a finite position",
+                    blow_up_cause(scene_)));
   }
 }
 
@@ -175,7 +176,7 @@ namespace {
 #define STICKSLIP_CLONES __attribute__((target_clones("avx2", "default")))
 template <bool Final>
 void kick_and_drift_impl(int n3, double kick, double dt, double* __restrict v, double* __restrict x,
-                    double* __restrict f) {
+                         double* __restrict f) {
   for (int k = 0; k < n3; ++k) {
     double vk = v[k];
     if constexpr (Final) vk += kick * f[k];
@@ -185,12 +186,12 @@ void kick_and_drift_impl(int n3, double kick, double dt, double* __restrict v, d
     x[k] += dt * vk;
   }
 }
-STICKSLIP_CLONES void kick_and_drift_first(int n3, double kick, double dt, double* __restrict v,
-                                           double* __restrict x, double* __restrict f) {
+STICKSLIP_CLONES void kick_and_drift_first(int n3, double kick, double dt, double* __restrict v, double* __restrict x,
+                                           double* __restrict f) {
   kick_and_drift_impl<false>(n3, kick, dt, v, x, f);
 }
-STICKSLIP_CLONES void kick_and_drift_final(int n3, double kick, double dt, double* __restrict v,
-                                           double* __restrict x, double* __restrict f) {
+STICKSLIP_CLONES void kick_and_drift_final(int n3, double kick, double dt, double* __restrict v, double* __restrict x,
+                                           double* __restrict f) {
   kick_and_drift_impl<true>(n3, kick, dt, v, x, f);
 }
 template <bool Final>
@@ -244,8 +245,14 @@ template <class Law, bool Sampling>
 class SoftEngine::Stepper {
  public:
   Stepper(SoftEngine& e, RunClock& clock, ContactLog& log)
-      : e_(e), clock_(clock), log_(log), dt_(e.scene_.dt(e.scene_.stages[clock.stage])), half_dt_(0.5 * dt_),
-        d_(e.scene_.law.diameter), R_(0.5 * d_), half_skin2_(0.25 * e.scene_.skin * e.scene_.skin),
+      : e_(e),
+        clock_(clock),
+        log_(log),
+        dt_(e.scene_.dt(e.scene_.stages[clock.stage])),
+        half_dt_(0.5 * dt_),
+        d_(e.scene_.law.diameter),
+        R_(0.5 * d_),
+        half_skin2_(0.25 * e.scene_.skin * e.scene_.skin),
         n3_(3 * e.n_) {
     const double m = e.scene_.law.mass;
     kick_v_ = half_dt_ * (1.0 / m);
@@ -552,7 +559,8 @@ double SoftEngine::total_energy(const RunClock& clock) const {
   const double m = scene_.law.mass, d = scene_.law.diameter, R = 0.5 * d;
   const double inertia = contact::kInertiaFactor * m * R * R;
   double e = 0;
-  for (int i = 0; i < n_; ++i) e += 0.5 * m * norm2(v_[i]) + 0.5 * inertia * norm2(w_[i]) + m * scene_.gravity * x_[i].z;
+  for (int i = 0; i < n_; ++i)
+    e += 0.5 * m * norm2(v_[i]) + 0.5 * inertia * norm2(w_[i]) + m * scene_.gravity * x_[i].z;
   for (int i = 0; i < n_; ++i)
     for (int k = pairs_.offsets[i]; k < pairs_.offsets[i + 1]; ++k) {
       const double r = norm(x_[i] - x_[pairs_.partner[k]] + pairs_.shift[k]);

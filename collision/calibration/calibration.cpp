@@ -162,15 +162,19 @@ bool same_minimum(const LeastSquaresFit& a, const LeastSquaresFit& b, const Leas
 }
 
 // Local fits from every start, distinct results best first.
-std::vector<LeastSquaresFit> local_fits(const LeastSquaresProblem& problem, const std::vector<std::vector<double>>& starts,
+std::vector<LeastSquaresFit> local_fits(const LeastSquaresProblem& problem,
+                                        const std::vector<std::vector<double>>& starts,
                                         const CalibrationProgress& progress = {}) {
   std::vector<LeastSquaresFit> found;
   for (const auto& s : starts) {
     auto f = fit_least_squares(problem, s);
     if (progress) progress("local fits", static_cast<long>(&s - starts.data() + 1), static_cast<long>(starts.size()));
-    const auto twin = std::find_if(found.begin(), found.end(), [&](const auto& g) { return same_minimum(f, g, problem); });
-    if (twin == found.end()) found.push_back(std::move(f));
-    else if (f.chi2 < twin->chi2) *twin = std::move(f);
+    const auto twin =
+        std::find_if(found.begin(), found.end(), [&](const auto& g) { return same_minimum(f, g, problem); });
+    if (twin == found.end())
+      found.push_back(std::move(f));
+    else if (f.chi2 < twin->chi2)
+      *twin = std::move(f);
   }
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.chi2 < b.chi2; });
   return found;
@@ -247,10 +251,14 @@ std::vector<RegimeComparison> compare_by_regime(const RestitutionData& d, const 
 
 std::string_view to_string(LsdParameter p) {
   switch (p) {
-    case LsdParameter::kappa: return "kappa";
-    case LsdParameter::mu: return "mu";
-    case LsdParameter::gamma_t_ratio: return "gamma_t_ratio";
-    case LsdParameter::e_n: return "e_n";
+    case LsdParameter::kappa:
+      return "kappa";
+    case LsdParameter::mu:
+      return "mu";
+    case LsdParameter::gamma_t_ratio:
+      return "gamma_t_ratio";
+    case LsdParameter::e_n:
+      return "e_n";
   }
   return "?";
 }
@@ -268,7 +276,8 @@ void validate(const RestitutionData& data, const CalibrationOptions& o) {
   if (o.fit.empty()) throw ParameterError("--fit", "\"\"", "at least one of kappa, mu, gamma_t_ratio, e_n");
   for (std::size_t k = 0; k < o.fit.size(); ++k) {
     const std::string name(to_string(o.fit[k]));
-    if (std::count(o.fit.begin(), o.fit.end(), o.fit[k]) > 1) throw ParameterError("--fit", name, "each parameter once");
+    if (std::count(o.fit.begin(), o.fit.end(), o.fit[k]) > 1)
+      throw ParameterError("--fit", name, "each parameter once");
     if (o.fixed[index(o.fit[k])])
       throw ParameterError("--fix " + name, ParameterError::format(*o.fixed[index(o.fit[k])]),
                            "a parameter not also in --fit (it is fitted)");
@@ -286,7 +295,8 @@ void validate(const RestitutionData& data, const CalibrationOptions& o) {
     const auto inside = [&](double v) {
       return std::isfinite(v) && (open_low ? v > phys.lower : v >= phys.lower) && v <= phys.upper;
     };
-    if (o.fixed[index(p)] && !inside(*o.fixed[index(p)])) throw ParameterError("--fix " + name, *o.fixed[index(p)], range);
+    if (o.fixed[index(p)] && !inside(*o.fixed[index(p)]))
+      throw ParameterError("--fix " + name, *o.fixed[index(p)], range);
     if (!fitted(o, p)) {
       if (!o.fixed[index(p)] && p != LsdParameter::gamma_t_ratio)
         throw ParameterError(name, "unset", "in --fit or in --fix (" + name + "=VALUE)");
@@ -307,9 +317,12 @@ void validate(const RestitutionData& data, const CalibrationOptions& o) {
 
 double model_value(const ModelPoint& p, Observable o) {
   switch (o) {
-    case Observable::beta: return p.beta;
-    case Observable::e_t: return p.e_t;
-    case Observable::e_n: return p.e_n;
+    case Observable::beta:
+      return p.beta;
+    case Observable::e_t:
+      return p.e_t;
+    case Observable::e_n:
+      return p.e_n;
   }
   return 0.0;
 }
@@ -353,7 +366,8 @@ CalibrationResult calibrate(const RestitutionData& data, const CalibrationOption
     problem.upper.push_back(options.bounds[index(p)].upper);
   }
   problem.residual = [&](const std::vector<double>& x, std::vector<double>& r) {
-    weighted_residuals(data, sigma, lsd_model(law_of(options, all_values(options, x)), options.contact, data.angle_deg), r);
+    weighted_residuals(data, sigma, lsd_model(law_of(options, all_values(options, x)), options.contact, data.angle_deg),
+                       r);
     impacts += static_cast<long>(data.rows());
   };
   std::vector<std::vector<double>> starts;
@@ -377,7 +391,8 @@ CalibrationResult calibrate(const RestitutionData& data, const CalibrationOption
   out.law = law_of(options, all_values(options, best.x));
   std::vector<std::string> names;
   for (LsdParameter p : options.fit) names.emplace_back(to_string(p));
-  out.lsd = summarize(data, names, best, lsd_model(out.law, options.contact, data.angle_deg), out.errors_from_residuals);
+  out.lsd =
+      summarize(data, names, best, lsd_model(out.law, options.contact, data.angle_deg), out.errors_from_residuals);
   impacts += static_cast<long>(data.rows());
   if (options.walton) {
     out.walton = fit_walton(data, sigma, out.errors_from_residuals, out.lsd.model.front().e_n);

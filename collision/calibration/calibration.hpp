@@ -116,7 +116,7 @@ struct CalibrationResult {
   std::optional<WaltonFit> walton;
   std::vector<RegimeComparison> comparison;
   std::optional<DtSearchResult> time_step;
-  long impacts = 0;  // reference-solver impacts of the fits (the time step search excluded)
+  long impacts = 0;           // reference-solver impacts of the fits (the time step search excluded)
   double wall_seconds = 0.0;  // of the fits (grid, local fits, Walton), the time step search excluded
 };
 

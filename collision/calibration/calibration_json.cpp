@@ -126,13 +126,14 @@ std::vector<std::string> lammps_lines(const contact::LsdParameters& law) {
   // (+ 0.0: e_n = 1 gives γ = −ln 1 · … = −0, which LAMMPS would read as it is but a reader would not.)
   for (auto* c : {&pc, &wc}) c->gamma_n += 0.0, c->gamma_t += 0.0;
   std::vector<std::string> lines{
-      fmt::format("pair_style gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1", pc.k_n, pc.k_t,
-                  pc.gamma_n, pc.gamma_t, pc.mu),
+      fmt::format("pair_style gran/hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1", pc.k_n, pc.k_t, pc.gamma_n,
+                  pc.gamma_t, pc.mu),
       "pair_coeff * *",
       fmt::format("fix wall all wall/gran hooke/history {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} 1 zplane 0.0 NULL",
                   wc.k_n, wc.k_t, wc.gamma_n, wc.gamma_t, wc.mu)};
   if (law.end_rule == contact::EndRule::force)
-    lines.insert(lines.begin(), "# the fit used the force end rule; LAMMPS gran/hooke/history has only the overlap rule");
+    lines.insert(lines.begin(),
+                 "# the fit used the force end rule; LAMMPS gran/hooke/history has only the overlap rule");
   return lines;
 }
 
@@ -175,11 +176,14 @@ json to_json(const CalibrationResult& r) {
                      {"points", c.points},
                      {"chi2_lsd", c.chi2_lsd},
                      {"chi2_walton", c.chi2_walton},
-                     {"better", c.chi2_lsd < c.chi2_walton ? "lsd" : c.chi2_lsd > c.chi2_walton ? "walton" : "equal"}});
+                     {"better", c.chi2_lsd < c.chi2_walton   ? "lsd"
+                                : c.chi2_lsd > c.chi2_walton ? "walton"
+                                                             : "equal"}});
     j["comparison_by_regime"] = cmp;
   }
   if (r.time_step) j["time_step"] = time_step_json(*r.time_step);
-  j["lammps"] = {{"k_n", r.law.k_n}, {"mass", r.law.mass}, {"diameter", r.law.diameter}, {"lines", lammps_lines(r.law)}};
+  j["lammps"] = {
+      {"k_n", r.law.k_n}, {"mass", r.law.mass}, {"diameter", r.law.diameter}, {"lines", lammps_lines(r.law)}};
   j["impacts"] = r.impacts;  // of the fits (reference solver); the time-step search is counted apart
   j["fit_wall_seconds"] = r.wall_seconds;
   return j;

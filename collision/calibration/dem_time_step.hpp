@@ -13,10 +13,10 @@
 namespace stickslip::collision {
 
 struct DtSearchOptions {
-  double tolerance = 0.01;   // on |β − β_ref| and |e_n − e_n,ref|
+  double tolerance = 0.01;                           // on |β − β_ref| and |e_n − e_n,ref|
   double min_angle_deg = 1.0, max_angle_deg = 89.0;  // the angle range checked (the data's)
-  int angles = 24;           // uniform over the range, ends included
-  int phases = 16;           // first touch at k/phases of a step, k = 0 … phases − 1
+  int angles = 24;                                   // uniform over the range, ends included
+  int phases = 16;                                   // first touch at k/phases of a step, k = 0 … phases − 1
   double max_steps_per_tc = 1e4;
 };
 

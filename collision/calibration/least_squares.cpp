@@ -59,7 +59,8 @@ int gsl_jacobian(const gsl_vector* u, void* data, gsl_matrix* J) {
     gsl_vector_set(v.get(), k, gsl_vector_get(u, k) + h);
     if (const int rc = gsl_residual(v.get(), data, f1.get()); rc != GSL_SUCCESS) return rc;
     gsl_vector_set(v.get(), k, gsl_vector_get(u, k));
-    for (std::size_t i = 0; i < n; ++i) gsl_matrix_set(J, i, k, (gsl_vector_get(f1.get(), i) - gsl_vector_get(f0.get(), i)) / h);
+    for (std::size_t i = 0; i < n; ++i)
+      gsl_matrix_set(J, i, k, (gsl_vector_get(f1.get(), i) - gsl_vector_get(f0.get(), i)) / h);
   }
   return GSL_SUCCESS;
 }
@@ -137,8 +138,8 @@ LeastSquaresFit fit_least_squares(const LeastSquaresProblem& problem, const std:
   gsl_error_handler_t* old = gsl_set_error_handler_off();
   int info = 0;
   int status = gsl_multifit_nlinear_init(u0.get(), &fdf, w.get());
-  if (status == GSL_SUCCESS) status = gsl_multifit_nlinear_driver(max_iterations, 1e-10, 1e-10, 1e-12, nullptr,
-                                                                  nullptr, &info, w.get());
+  if (status == GSL_SUCCESS)
+    status = gsl_multifit_nlinear_driver(max_iterations, 1e-10, 1e-10, 1e-12, nullptr, nullptr, &info, w.get());
   gsl_set_error_handler(old);
 
   LeastSquaresFit fit;

@@ -22,10 +22,10 @@ struct LeastSquaresFit {
   std::vector<double> residuals;
   double chi2 = 0.0;
   int iterations = 0;
-  bool converged = false;  // GSL's xtol/gtol/ftol test met (not the iteration cap)
-  std::vector<bool> at_bound;  // x_k within 1e-6 of the box's width from a bound
+  bool converged = false;                       // GSL's xtol/gtol/ftol test met (not the iteration cap)
+  std::vector<bool> at_bound;                   // x_k within 1e-6 of the box's width from a bound
   std::vector<std::vector<double>> covariance;  // (JᵀJ)⁻¹, unscaled; empty when JᵀJ is singular
-  long evaluations = 0;  // residual-vector evaluations, the fit and its Jacobian
+  long evaluations = 0;                         // residual-vector evaluations, the fit and its Jacobian
 };
 
 // Local fit from `start` (clamped into the box's interior).

@@ -86,8 +86,10 @@ Layout read_header(const std::vector<std::string>& header, const std::string& na
   l.angle = *angle;
   if (l.values.empty()) throw ParameterError(name + " columns", "angle only", "at least one of beta, e_t, e_n");
   for (const auto& [o, c] : l.errors) {
-    const bool has_value = std::any_of(l.values.begin(), l.values.end(), [o = o](const auto& v) { return v.first == o; });
-    if (!has_value) throw ParameterError(name + " column", header[c], "its column " + std::string(to_string(o)) + " too");
+    const bool has_value =
+        std::any_of(l.values.begin(), l.values.end(), [o = o](const auto& v) { return v.first == o; });
+    if (!has_value)
+      throw ParameterError(name + " column", header[c], "its column " + std::string(to_string(o)) + " too");
   }
   return l;
 }
@@ -96,9 +98,12 @@ Layout read_header(const std::vector<std::string>& header, const std::string& na
 
 std::string_view to_string(Observable o) {
   switch (o) {
-    case Observable::beta: return "beta";
-    case Observable::e_t: return "e_t";
-    case Observable::e_n: return "e_n";
+    case Observable::beta:
+      return "beta";
+    case Observable::e_t:
+      return "e_t";
+    case Observable::e_n:
+      return "e_n";
   }
   return "?";
 }
@@ -128,7 +133,8 @@ void validate(const RestitutionData& d) {
     if (c.error.empty() == errors)
       throw ParameterError(col + "_err", errors ? "missing" : "given",
                            "errors on every measured column or on none (they are then estimated from the residuals)");
-    if (errors && c.error.size() != d.rows()) throw ParameterError(col + "_err", "a column of another length", "one per row");
+    if (errors && c.error.size() != d.rows())
+      throw ParameterError(col + "_err", "a column of another length", "one per row");
     const bool is_beta = c.what == Observable::beta;
     for (std::size_t i = 0; i < d.rows(); ++i) {
       const std::string at = " (row " + std::to_string(i + 1) + ")";
@@ -164,7 +170,8 @@ RestitutionData read_restitution_csv(std::istream& in, const std::string& name) 
                            std::to_string(header.size()) + " cells, as the header");
     d.angle_deg.push_back(parse_cell(cells[layout->angle], where(name, row, "angle")));
     for (std::size_t k = 0; k < layout->values.size(); ++k)
-      d.columns[k].value.push_back(parse_cell(cells[layout->values[k].second], where(name, row, header[layout->values[k].second])));
+      d.columns[k].value.push_back(
+          parse_cell(cells[layout->values[k].second], where(name, row, header[layout->values[k].second])));
     for (const auto& [o, c] : layout->errors)
       for (auto& col : d.columns)
         if (col.what == o) col.error.push_back(parse_cell(cells[c], where(name, row, header[c])));

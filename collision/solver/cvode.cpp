@@ -122,8 +122,8 @@ struct ContactOde {
 
   // Phase of the current piece.
   bool sliding = false;
-  double q = 1.0;      // sign of F_n on this segment
-  Vec3 slide_dir;      // ŝ, direction of F_t during a slide
+  double q = 1.0;  // sign of F_n on this segment
+  Vec3 slide_dir;  // ŝ, direction of F_t during a slide
   bool reversed = false;
   std::vector<Root> roots;
 
@@ -228,12 +228,15 @@ struct ContactOde {
     switch (root) {
       case Root::separation:
         return Law::end_rule == EndRule::overlap ? b.overlap : signed_normal_force(b.overlap, kin.normal_velocity);
-      case Root::normal_force_sign: return signed_normal_force(b.overlap, kin.normal_velocity);
+      case Root::normal_force_sign:
+        return signed_normal_force(b.overlap, kin.normal_velocity);
       case Root::stick_limit:
         return c.mu * q * signed_normal_force(b.overlap, kin.normal_velocity) -
                norm(trial_force(b.history, kin.slip_velocity));
-      case Root::slide_limit: return slide_margin(y);
-      case Root::slip_reversal: return reversed ? 1.0 : reversal_sign * dot(kin.slip_velocity, k);
+      case Root::slide_limit:
+        return slide_margin(y);
+      case Root::slip_reversal:
+        return reversed ? 1.0 : reversal_sign * dot(kin.slip_velocity, k);
     }
     return 1.0;
   }
@@ -260,8 +263,8 @@ struct ContactOde {
       Vec3 damper;
       if constexpr (Law::tangential_damping) damper = (c.effective_mass * c.gamma_t) * kin.slip_velocity;
       put3(y, kHistory, -damper / c.k_t);  // F_trial = 0
-      sliding = true;                       // F_t = μ q F_n ŝ ≈ 0 whatever ŝ: the accelerations
-      slide_dir = Vec3{};                   //   of the zero tangential force
+      sliding = true;                      // F_t = μ q F_n ŝ ≈ 0 whatever ŝ: the accelerations
+      slide_dir = Vec3{};                  //   of the zero tangential force
       const ContactKinematics acc = accelerations(y);
       const Vec3 loading = trial_force(kin.slip_velocity, acc.slip_velocity);
       const double rate = norm(loading);
@@ -280,7 +283,7 @@ struct ContactOde {
       slide_dir = ft / ft_norm;
     } else {
       const double slip = norm(kin.slip_velocity);
-      if (slip == 0.0) return;  // no force and no slip: nothing to slide
+      if (slip == 0.0) return;                // no force and no slip: nothing to slide
       slide_dir = -kin.slip_velocity / slip;  // the direction −k_t v_s the free spring will load
     }
     // Above the cap the history resets onto it (the LAMMPS clamp); on the cap the rates decide.

@@ -15,10 +15,14 @@ using contact::ParameterError;
 
 std::string_view to_string(Integrator i) {
   switch (i) {
-    case Integrator::reference: return "reference";
-    case Integrator::cvode_adams: return "cvode-adams";
-    case Integrator::cvode_bdf: return "cvode-bdf";
-    case Integrator::verlet: return "verlet";
+    case Integrator::reference:
+      return "reference";
+    case Integrator::cvode_adams:
+      return "cvode-adams";
+    case Integrator::cvode_bdf:
+      return "cvode-bdf";
+    case Integrator::verlet:
+      return "verlet";
   }
   return "?";
 }
@@ -33,9 +37,12 @@ Integrator integrator_from_string(std::string_view s) {
 
 std::string_view to_string(Regime r) {
   switch (r) {
-    case Regime::gross_sliding: return "gross_sliding";
-    case Regime::stick_slip: return "stick_slip";
-    case Regime::sticking: return "sticking";
+    case Regime::gross_sliding:
+      return "gross_sliding";
+    case Regime::stick_slip:
+      return "stick_slip";
+    case Regime::sticking:
+      return "sticking";
   }
   return "?";
 }
@@ -58,9 +65,11 @@ void validate(const ImpactSetup& s) {
   // fastest of the normal and tangential motions; beyond this it would run for minutes or forever.
   const double samples = reference_samples_per_contact(s);
   if (!(samples <= kMaxReferenceSamples)) {
-    const bool damping = s.law.gamma_t_ratio > 0 &&
-                         reference_samples_per_contact([&] { auto u = s; u.law.gamma_t_ratio = 0; return u; }()) <=
-                             kMaxReferenceSamples;
+    const bool damping = s.law.gamma_t_ratio > 0 && reference_samples_per_contact([&] {
+                                                      auto u = s;
+                                                      u.law.gamma_t_ratio = 0;
+                                                      return u;
+                                                    }()) <= kMaxReferenceSamples;
     const std::string why = "at most 1e7 reference samples per contact (here " + ParameterError::format(samples) +
                             "): the tangential " + (damping ? "damping" : "stiffness") +
                             " is too large against the normal frequency";
@@ -73,8 +82,7 @@ void validate(const IntegratorSettings& s) {
   if (s.integrator == Integrator::verlet) {
     if (!std::isfinite(s.steps_per_tc) || s.steps_per_tc < 1 || s.steps_per_tc > 1e7)
       throw ParameterError("steps_per_tc", s.steps_per_tc, "[1, 1e7]");
-    if (!std::isfinite(s.phase) || s.phase < 0 || s.phase >= 1)
-      throw ParameterError("phase", s.phase, "[0, 1)");
+    if (!std::isfinite(s.phase) || s.phase < 0 || s.phase >= 1) throw ParameterError("phase", s.phase, "[0, 1)");
   }
   if (s.integrator == Integrator::cvode_adams || s.integrator == Integrator::cvode_bdf) {
     if (!std::isfinite(s.rtol) || s.rtol < 1e-14 || s.rtol > 1e-1) throw ParameterError("rtol", s.rtol, "[1e-14, 0.1]");
@@ -189,8 +197,8 @@ ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& se
     p.t_start *= time_scale;
     p.t_end *= time_scale;
   }
-  for (double* t : {&r.contact_duration, &r.nominal_tc, &r.repulsive_end, &r.max_compression_time,
-                    &r.slip_reversal_time})
+  for (double* t :
+       {&r.contact_duration, &r.nominal_tc, &r.repulsive_end, &r.max_compression_time, &r.slip_reversal_time})
     *t *= time_scale;
   if (!std::isfinite(r.e_n) || !std::isfinite(r.beta))
     throw std::runtime_error("the impact gave a non-finite e_n or beta (a solver failure, please report the command)");
@@ -208,10 +216,16 @@ ImpactResult solve_at_reference_scale(const ImpactSetup& setup, const Integrator
   r.nominal_tc = ts.contact_duration(setup.law.end_rule);
   r.max_compression_time = std::atan2(ts.omega_d, ts.damping_ratio * ts.omega_0) / ts.omega_d;
   switch (settings.integrator) {
-    case Integrator::verlet: integrate_verlet(r); break;
-    case Integrator::reference: integrate_reference(r); break;
+    case Integrator::verlet:
+      integrate_verlet(r);
+      break;
+    case Integrator::reference:
+      integrate_reference(r);
+      break;
     case Integrator::cvode_adams:
-    case Integrator::cvode_bdf: integrate_cvode(r); break;
+    case Integrator::cvode_bdf:
+      integrate_cvode(r);
+      break;
   }
   r.contact_duration_over_tc = r.contact_duration / r.nominal_tc;
   double sliding = 0;

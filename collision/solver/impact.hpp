@@ -20,10 +20,10 @@ Integrator integrator_from_string(std::string_view s);  // throws contact::Param
 struct ImpactSetup {
   contact::LsdParameters law;
   contact::ContactKind contact = contact::ContactKind::pair;
-  double angle_deg = 30.0;     // impact angle γ: tan γ = |v_s|/v_n of the contact point, 0 = head-on
-  double speed = 1.0;          // |G|, magnitude of the pre-collision contact-point relative velocity
-  Vec3 spin_i;                 // initial spins; translational tangential velocity adjusts so that
-  Vec3 spin_j;                 //   the contact-point slip still has angle γ (ignored for a wall's j)
+  double angle_deg = 30.0;  // impact angle γ: tan γ = |v_s|/v_n of the contact point, 0 = head-on
+  double speed = 1.0;       // |G|, magnitude of the pre-collision contact-point relative velocity
+  Vec3 spin_i;              // initial spins; translational tangential velocity adjusts so that
+  Vec3 spin_j;              //   the contact-point slip still has angle γ (ignored for a wall's j)
 };
 
 void validate(const ImpactSetup& s);  // throws contact::ParameterError
@@ -48,10 +48,10 @@ struct ImpactResult {
   ImpactSetup setup;
   IntegratorSettings settings;
   double e_n = 0.0;
-  double beta = 0.0;                      // below beta_limit_angle_deg: the closed-form limit γ → 0+
-  double beta_limit_angle_deg = 0.0;      // > 0: γ was below this angle and β is its limit γ → 0+
+  double beta = 0.0;                  // below beta_limit_angle_deg: the closed-form limit γ → 0+
+  double beta_limit_angle_deg = 0.0;  // > 0: γ was below this angle and β is its limit γ → 0+
   Regime regime = Regime::gross_sliding;
-  double sliding_fraction = 0.0;          // fraction of contact time with the Coulomb cap active
+  double sliding_fraction = 0.0;  // fraction of contact time with the Coulomb cap active
   double contact_duration = 0.0;
   double contact_duration_over_tc = 0.0;  // t_c of the end rule's frictionless closed form
   double nominal_tc = 0.0;
@@ -73,8 +73,8 @@ BodyState initial_state(const ImpactSetup& s);
 ImpactResult solve_impact(const ImpactSetup& setup, const IntegratorSettings& settings);
 
 // Closed forms of docs/model.md#closed-forms, for tests and for the tables' annotations.
-double walton_beta(double mu, double e_n, double angle_deg);      // −1 + (7/2) μ (1 + e_n) cot γ
-double sticking_beta(double kappa, double e_n);                   // −cos(ω_t t_c): e_n = 1 only (no reset at t*)
+double walton_beta(double mu, double e_n, double angle_deg);  // −1 + (7/2) μ (1 + e_n) cot γ
+double sticking_beta(double kappa, double e_n);               // −cos(ω_t t_c): e_n = 1 only (no reset at t*)
 
 // Regime from the phase log over the repulsive part of the contact (README "Regimes"):
 //   gross_sliding: after the initial loading of the tangential spring (at most 10% of the

@@ -149,9 +149,9 @@ double reference_samples_per_contact(const ImpactSetup& su) {
   const double zeta = su.law.damping_input == contact::DampingInput::restitution
                           ? contact::damping_ratio_for_restitution(su.law.e_n)
                           : su.law.gamma_n * std::sqrt(m_eff) / (2.0 * std::sqrt(su.law.k_n));
-  const double wd = std::sqrt(1.0 - zeta * zeta);                       // ω_d/ω_0
+  const double wd = std::sqrt(1.0 - zeta * zeta);                                        // ω_d/ω_0
   const double a_t = su.law.gamma_t_ratio * 2.0 * zeta * (1.0 + I_hat) / (2.0 * I_hat);  // c_t/(2 m_t ω_0)
-  const double w_t2 = su.law.kappa * (1.0 + I_hat) / I_hat;            // (ω_t/ω_0)²
+  const double w_t2 = su.law.kappa * (1.0 + I_hat) / I_hat;                              // (ω_t/ω_0)²
   const double w_fast = std::sqrt(std::abs(w_t2 - a_t * a_t));
   return 96.0 / (2.0 * std::numbers::pi) * (std::numbers::pi / wd) * std::max(wd, w_fast);
 }

@@ -35,7 +35,7 @@ double verlet_max_oscillating_omega_dt(double damping_ratio) { return 2.0 * (1.0
 double verlet_normal_steps(const contact::ContactCoefficients& c, double dt) {
   const double h = std::sqrt(c.k_n / c.effective_mass) * dt, g = c.gamma_n * dt;
   const double a = 0.5 * h * h + 0.5 * g;  // 1 − trace/2
-  const double b2 = h * h - a * a;          // det − trace²/4
+  const double b2 = h * h - a * a;         // det − trace²/4
   if (!(b2 > 0.0)) return std::numeric_limits<double>::infinity();
   return std::numbers::pi / std::atan2(std::sqrt(b2), 1.0 - a);
 }
@@ -60,7 +60,8 @@ void validate_verlet_stability(const ImpactSetup& s, const IntegratorSettings& s
         "> " + std::to_string(n_min) +
             " (explicit stability limit of velocity Verlet, omega dt < 2(sqrt(1 + zeta^2) - zeta) for the normal and "
             "tangential modes, and the normal mode ends only for omega_0 dt < 2(1 - zeta); e_n = " +
-            contact::ParameterError::format(s.law.e_n) + " gives zeta = " + contact::ParameterError::format(zeta) + ")");
+            contact::ParameterError::format(s.law.e_n) + " gives zeta = " + contact::ParameterError::format(zeta) +
+            ")");
   }
 }
 
@@ -85,7 +86,8 @@ void integrate_verlet(ImpactResult& r) {
     // The overlap returns to zero after verlet_normal_steps (finite: validated above); sliding
     // does not change the normal mode (frozen normal), so twice that is never reached.
     const double normal_steps = verlet_normal_steps(c, dt);
-    const long max_steps = static_cast<long>(std::ceil(std::max(50.0 * r.settings.steps_per_tc, 2.0 * normal_steps))) + 10;
+    const long max_steps =
+        static_cast<long>(std::ceil(std::max(50.0 * r.settings.steps_per_tc, 2.0 * normal_steps))) + 10;
     auto half_kick = [&] {
       b.v_i += (0.5 * dt * inv_m) * f.force_on_i;
       b.omega_i += (0.5 * dt * inv_I) * f.torque_on_i;

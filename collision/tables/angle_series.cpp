@@ -106,8 +106,8 @@ AngleSeries::AngleSeries(std::vector<double> angle_deg, std::vector<double> e_n,
   if (angle_deg.back() < kGrazingDeg) {
     // The γ = 90° limit β = −1 is bridged linearly only from Walton's line or a (nearly) smooth series.
     if (!bridges_to_grazing(regimes_.back(), beta.back()))
-      fail("the last node (" + std::to_string(angle_deg.back()) + " deg) is " + std::string(to_string(regimes_.back())) +
-           ", not gross sliding: extend the angles towards 90 degrees");
+      fail("the last node (" + std::to_string(angle_deg.back()) + " deg) is " +
+           std::string(to_string(regimes_.back())) + ", not gross sliding: extend the angles towards 90 degrees");
     angle_deg.push_back(kGrazingDeg);
     e_n.push_back(e_n.back());
     beta.push_back(-1.0);

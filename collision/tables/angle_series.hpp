@@ -45,8 +45,8 @@ class AngleSeries {
   // Regime intervals from per-node regimes: where two neighbouring nodes differ, the boundary is the
   // upper node (compute_table puts every bisected boundary in as a node that carries the upper regime,
   // so this is exact for refined tables; otherwise the boundary is late by at most one node spacing).
-  static AngleSeries from_node_regimes(std::vector<double> angle_deg, std::vector<double> e_n,
-                                       std::vector<double> beta, const std::vector<Regime>& node_regimes);
+  static AngleSeries from_node_regimes(std::vector<double> angle_deg, std::vector<double> e_n, std::vector<double> beta,
+                                       const std::vector<Regime>& node_regimes);
 
   AngleSeries(const AngleSeries&);
   AngleSeries& operator=(const AngleSeries&);

@@ -80,7 +80,8 @@ AngleSeries table_series(const contact::LsdParameters& law, ContactKind kind, co
     e_n.push_back(r.e_n);
     beta.push_back(r.beta);
   }
-  return AngleSeries(std::move(angle), std::move(e_n), std::move(beta), t.series[0].boundaries_deg, t.series[0].regimes);
+  return AngleSeries(std::move(angle), std::move(e_n), std::move(beta), t.series[0].boundaries_deg,
+                     t.series[0].regimes);
 }
 
 // The verlet solver at each of `phases` and each γ node (without the appended 90° one): e_n and β,
@@ -142,7 +143,8 @@ PhaseSeries verlet_series(const contact::LsdParameters& law, ContactKind kind, c
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const auto from = first.e_n.begin() + static_cast<long>(p * na);
     const auto from_b = first.beta.begin() + static_cast<long>(p * na);
-    nodes.push_back({phases[p], branch_of[p], {from, from + static_cast<long>(na)}, {from_b, from_b + static_cast<long>(na)}});
+    nodes.push_back(
+        {phases[p], branch_of[p], {from, from + static_cast<long>(na)}, {from_b, from_b + static_cast<long>(na)}});
   }
   std::vector<std::pair<std::size_t, std::size_t>> open;  // intervals (node index, node index) to test
   for (std::size_t p = 0; p + 1 < nodes.size(); ++p)
@@ -195,7 +197,9 @@ PhaseSeries series_of(const contact::LsdParameters& law, ContactKind kind, const
 }  // namespace
 
 CollisionMap::CollisionMap(PhaseSeries pair, PhaseSeries wall, std::string provenance, double cpu_seconds)
-    : pair_(std::move(pair)), wall_(std::move(wall)), provenance_(std::move(provenance)),
+    : pair_(std::move(pair)),
+      wall_(std::move(wall)),
+      provenance_(std::move(provenance)),
       build_cpu_seconds_(cpu_seconds) {}
 
 double map_grazing_gap_deg(const contact::LsdParameters& law, const MapGrid& grid) {
@@ -216,10 +220,11 @@ double map_grazing_gap_deg(const contact::LsdParameters& law, const MapGrid& gri
   };
   for (double gap = grid.grazing_gap_deg; gap >= kMinGrazingGapDeg * (1 - 1e-9); gap *= 0.1)
     if (slides(gap)) return gap;
-  throw ParameterError("mu", law.mu,
-                       "a friction that slides before grazing incidence: at kappa = " + ParameterError::format(law.kappa) +
-                           " the contacts still stick at 90 - " + ParameterError::format(kMinGrazingGapDeg) +
-                           " deg, the map's closest node to grazing (90 deg - gamma of the sliding onset falls as 1/mu)");
+  throw ParameterError(
+      "mu", law.mu,
+      "a friction that slides before grazing incidence: at kappa = " + ParameterError::format(law.kappa) +
+          " the contacts still stick at 90 - " + ParameterError::format(kMinGrazingGapDeg) +
+          " deg, the map's closest node to grazing (90 deg - gamma of the sliding onset falls as 1/mu)");
 }
 
 TableGrid map_table_grid(const contact::LsdParameters& law, const IntegratorSettings& integrator, const MapGrid& grid) {
@@ -271,11 +276,12 @@ CollisionMap CollisionMap::build(const contact::LsdParameters& law, const Integr
   std::string p = fmt::format(
       "collision map (computed): integrator pair {}, wall {}; gamma nodes from 0 to {:g} deg spaced min({:g} deg, "
       "{:g} (90 deg - gamma))",
-      describe_integrator(pair_integrator, pair, grid, pair_note), describe_integrator(wall_integrator, wall, grid, wall_note),
-      last, grid.step_deg, grid.grazing_fraction);
+      describe_integrator(pair_integrator, pair, grid, pair_note),
+      describe_integrator(wall_integrator, wall, grid, wall_note), last, grid.step_deg, grid.grazing_fraction);
   if (grid.refine_step_deg > 0)
-    p += fmt::format(" + boundary and +-{:g} deg at {:g} deg around each regime boundary (reference, bisected to 1e-9 deg)",
-                     grid.refine_window_deg, grid.refine_step_deg);
+    p += fmt::format(
+        " + boundary and +-{:g} deg at {:g} deg around each regime boundary (reference, bisected to 1e-9 deg)",
+        grid.refine_window_deg, grid.refine_step_deg);
   p += fmt::format(
       ", beta(90 deg) = -1 limit; Steffen interpolation within each regime; regimes of the reference map; {}; "
       "code_version {}",

@@ -21,8 +21,8 @@ void append(std::string& key, double v) {
 }
 
 // Every input of CollisionMap::build, in one string.
-std::string cache_key(const contact::LsdParameters& law, const IntegratorSettings& pair,
-                      const IntegratorSettings& wall, const MapGrid& grid) {
+std::string cache_key(const contact::LsdParameters& law, const IntegratorSettings& pair, const IntegratorSettings& wall,
+                      const MapGrid& grid) {
   std::string key;
   for (double v : {law.k_n, law.kappa, law.e_n, law.gamma_n, law.gamma_t_ratio, law.mu, law.mass, law.diameter})
     append(key, v);

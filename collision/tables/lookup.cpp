@@ -50,11 +50,11 @@ BetaLookup BetaLookup::from_csv(const std::string& path) {
   lookup.metadata_ = rows.comments();
   for (auto& [tuple, s] : by_key) {
     try {
-      lookup.series_.push_back(std::make_unique<Entry>(
-          Entry{s.key, AngleSeries::from_node_regimes(std::move(s.angle), std::move(s.e_n), std::move(s.beta), s.regime)}));
+      lookup.series_.push_back(std::make_unique<Entry>(Entry{
+          s.key, AngleSeries::from_node_regimes(std::move(s.angle), std::move(s.e_n), std::move(s.beta), s.regime)}));
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(fmt::format("{}: series kappa={:g} mu={:g} e_n={:g} {}: {}", path, s.key.kappa,
-                                           s.key.mu, s.key.e_n, contact::to_string(s.key.contact), e.what()));
+      throw std::runtime_error(fmt::format("{}: series kappa={:g} mu={:g} e_n={:g} {}: {}", path, s.key.kappa, s.key.mu,
+                                           s.key.e_n, contact::to_string(s.key.contact), e.what()));
     }
   }
   if (lookup.series_.empty()) throw std::runtime_error(path + ": no rows");

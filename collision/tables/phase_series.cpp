@@ -38,7 +38,8 @@ AngleSeries::Point PhaseSeries::at(double angle_deg, double phase) const {
   const std::size_t lo = branch_first_[b], hi = branch_first_[b + 1] - 1;
   if (lo == hi) return series_[lo].at(angle_deg);
   const double q = std::clamp(p, phases_[lo], phases_[hi]);  // the gap of ≤ 1e-12 before the next branch
-  const auto above = std::upper_bound(phases_.begin() + static_cast<long>(lo), phases_.begin() + static_cast<long>(hi), q);
+  const auto above =
+      std::upper_bound(phases_.begin() + static_cast<long>(lo), phases_.begin() + static_cast<long>(hi), q);
   const std::size_t k = static_cast<std::size_t>(above - phases_.begin()) - 1;
   const double w = (q - phases_[k]) / (phases_[k + 1] - phases_[k]);
   const AngleSeries::Point a = series_[k].at(angle_deg), c = series_[k + 1].at(angle_deg);

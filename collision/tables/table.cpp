@@ -46,8 +46,7 @@ void validate(const TableGrid& g) {
   nonempty("angles", g.angles_deg.size());
   nonempty("end_rule", g.end_rules.size());
   nonempty("contact", g.contacts.size());
-  if (g.verlet_phases < 1 || g.verlet_phases > 4096)
-    throw ParameterError("phases", g.verlet_phases, "[1, 4096]");
+  if (g.verlet_phases < 1 || g.verlet_phases > 4096) throw ParameterError("phases", g.verlet_phases, "[1, 4096]");
   if (!std::isfinite(g.refine_window_deg) || g.refine_window_deg < 0 || g.refine_window_deg > 90)
     throw ParameterError("refine_window", g.refine_window_deg, "[0, 90] degrees");
   const double finest = std::max(kMinRefineStepDeg, g.refine_window_deg / kMaxRefinePerBoundary);
@@ -61,18 +60,30 @@ void validate(const TableGrid& g) {
                          "at most " + std::to_string(kMaxTableAngles));
   const double series = double(g.kappa.size()) * g.mu.size() * g.e_n.size() * g.end_rules.size() * g.contacts.size();
   if (series * g.angles_deg.size() > kMaxTableRows)
-    throw ParameterError("grid", ParameterError::format(series) + " series x " + std::to_string(g.angles_deg.size()) +
-                                     " angles",
-                         "at most 1e7 rows (split the table)");
+    throw ParameterError(
+        "grid", ParameterError::format(series) + " series x " + std::to_string(g.angles_deg.size()) + " angles",
+        "at most 1e7 rows (split the table)");
   // Each law and angle is checked by the impact solver's own validation before any work starts.
   ImpactSetup probe;
   probe.law.gamma_t_ratio = g.gamma_t_ratio;
   probe.law.k_n = g.k_n;
-  for (double k : g.kappa) { probe.law.kappa = k; contact::validate(probe.law); }
+  for (double k : g.kappa) {
+    probe.law.kappa = k;
+    contact::validate(probe.law);
+  }
   probe.law.kappa = g.kappa.front();
-  for (double m : g.mu) { probe.law.mu = m; contact::validate(probe.law); }
-  for (double e : g.e_n) { probe.law.e_n = e; contact::validate(probe.law); }
-  for (double a : g.angles_deg) { probe.angle_deg = a; validate(probe); }
+  for (double m : g.mu) {
+    probe.law.mu = m;
+    contact::validate(probe.law);
+  }
+  for (double e : g.e_n) {
+    probe.law.e_n = e;
+    contact::validate(probe.law);
+  }
+  for (double a : g.angles_deg) {
+    probe.angle_deg = a;
+    validate(probe);
+  }
   // The reference solver's sample budget depends on κ, e_n and the contact (not the angle): every
   // combination, or a later κ of the list was refused in the middle of the sweep.
   for (auto c : g.contacts)
@@ -99,7 +110,8 @@ void validate(const TableGrid& g) {
 }
 
 std::vector<double> angle_range(double start, double stop, double step) {
-  if (!std::isfinite(start) || start < 0 || start >= 90) throw ParameterError("angle_range start", start, "[0, 90) degrees");
+  if (!std::isfinite(start) || start < 0 || start >= 90)
+    throw ParameterError("angle_range start", start, "[0, 90) degrees");
   if (!std::isfinite(stop) || stop < start || stop >= 90)
     throw ParameterError("angle_range stop", stop, "[start, 90) degrees");
   if (!std::isfinite(step) || step <= 0 || (stop - start) / step + 1 > double(kMaxTableAngles))
@@ -243,7 +255,8 @@ Table compute_table(const TableGrid& grid, const Progress& progress) {
     try {
       t.series[i] = summarise(t.grid, keys[i], t.grid.angles_deg);
       long n = 0;
-      for (double a : refined_angles(t.grid, t.series[i])) rows[i].push_back(row_for(t.grid, keys[i], t.series[i], a, n));
+      for (double a : refined_angles(t.grid, t.series[i]))
+        rows[i].push_back(row_for(t.grid, keys[i], t.series[i], a, n));
       impacts += n;
       const long d = ++done;
       if (progress && omp_get_thread_num() == 0 && d < static_cast<long>(keys.size()))
@@ -305,7 +318,8 @@ const csv::Columns<TableRow>& table_columns() {
       {"beta_phase_std", [](Buffer& o, const TableRow& r) { csv::general(o, r.beta_phase_std, 4); }},
       {"regime", [](Buffer& o, const TableRow& r) { csv::text(o, to_string(r.regime)); }},
       {"sliding_fraction", [](Buffer& o, const TableRow& r) { csv::general(o, r.sliding_fraction, 8); }},
-      {"contact_duration_over_tc", [](Buffer& o, const TableRow& r) { csv::general(o, r.contact_duration_over_tc, 10); }},
+      {"contact_duration_over_tc",
+       [](Buffer& o, const TableRow& r) { csv::general(o, r.contact_duration_over_tc, 10); }},
   };
   return columns;
 }
@@ -322,11 +336,13 @@ const csv::Columns<SeriesSummary>& series_columns() {
       {"sticking_fraction", [](Buffer& o, const SeriesSummary& s) { csv::fixed(o, s.sticking_fraction, 8); }},
       {"regimes",
        [](Buffer& o, const SeriesSummary& s) {
-         for (std::size_t i = 0; i < s.regimes.size(); ++i) csv::text(o, i ? ";" : ""), csv::text(o, to_string(s.regimes[i]));
+         for (std::size_t i = 0; i < s.regimes.size(); ++i)
+           csv::text(o, i ? ";" : ""), csv::text(o, to_string(s.regimes[i]));
        }},
       {"boundaries_deg",
        [](Buffer& o, const SeriesSummary& s) {
-         for (std::size_t i = 0; i < s.boundaries_deg.size(); ++i) csv::text(o, i ? ";" : ""), csv::fixed(o, s.boundaries_deg[i], 9);
+         for (std::size_t i = 0; i < s.boundaries_deg.size(); ++i)
+           csv::text(o, i ? ";" : ""), csv::fixed(o, s.boundaries_deg[i], 9);
        }},
   };
   return columns;

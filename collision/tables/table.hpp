@@ -23,20 +23,20 @@ struct TableGrid {
   std::vector<double> kappa, mu, e_n, angles_deg;
   std::vector<contact::EndRule> end_rules{contact::EndRule::overlap};
   std::vector<contact::ContactKind> contacts{contact::ContactKind::pair};
-  IntegratorSettings integrator;      // verlet: phase-averaged over `verlet_phases` phases
+  IntegratorSettings integrator;  // verlet: phase-averaged over `verlet_phases` phases
   int verlet_phases = 16;
   double gamma_t_ratio = 0.0;
   double k_n = 1e8;
-  double refine_window_deg = 0.5;     // around each regime boundary of the reference map ...
-  double refine_step_deg = 0.05;      // ... add angles at this spacing (0 disables)
+  double refine_window_deg = 0.5;  // around each regime boundary of the reference map ...
+  double refine_step_deg = 0.05;   // ... add angles at this spacing (0 disables)
   AngleDistribution distribution = AngleDistribution::flux;
 };
 
 // Bounds that keep every table finite in time and memory (refused by name beyond them).
-inline constexpr std::size_t kMaxTableAngles = 100000;     // angles of one series before refinement
-inline constexpr double kMaxTableRows = 1e7;               // series × angles (≈ 1 GB of rows)
-inline constexpr double kMaxRefinePerBoundary = 10000;     // refine_window / refine_step
-inline constexpr double kMinRefineStepDeg = 1e-9;          // the boundaries' own bisection tolerance
+inline constexpr std::size_t kMaxTableAngles = 100000;  // angles of one series before refinement
+inline constexpr double kMaxTableRows = 1e7;            // series × angles (≈ 1 GB of rows)
+inline constexpr double kMaxRefinePerBoundary = 10000;  // refine_window / refine_step
+inline constexpr double kMinRefineStepDeg = 1e-9;       // the boundaries' own bisection tolerance
 
 void validate(const TableGrid& g);  // throws ParameterError
 
@@ -64,9 +64,9 @@ struct SeriesSummary {
   double kappa = 0, mu = 0, e_n_target = 0;
   contact::EndRule end_rule = contact::EndRule::overlap;
   contact::ContactKind contact = contact::ContactKind::pair;
-  std::vector<double> boundaries_deg;          // angles where the regime changes
-  std::vector<Regime> regimes;                 // regimes.size() == boundaries.size() + 1, from γ = 0 up
-  double gross_sliding_fraction = 0;           // under the grid's angle distribution
+  std::vector<double> boundaries_deg;  // angles where the regime changes
+  std::vector<Regime> regimes;         // regimes.size() == boundaries.size() + 1, from γ = 0 up
+  double gross_sliding_fraction = 0;   // under the grid's angle distribution
   double sticking_fraction = 0;
 };
 

@@ -24,8 +24,8 @@ std::string good_data() {
   // Generated through the CLI so the test does not hard-code solver output.
   std::string text = kGood;
   for (double a : {5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0, 85.0}) {
-    const auto r = run_stickslip({"impact", "--contact", "wall", "--kappa", "0.75", "--mu", "0.3", "--en", "0.9",
-                                  "--angle", std::to_string(a)});
+    const auto r = run_stickslip(
+        {"impact", "--contact", "wall", "--kappa", "0.75", "--mu", "0.3", "--en", "0.9", "--angle", std::to_string(a)});
     const double beta = nlohmann::json::parse(r.out)["beta"].get<double>();
     text += std::to_string(a) + "," + std::to_string((1 - 0.4 * beta) / 1.4) + ",0.005\n";
   }
@@ -33,8 +33,8 @@ std::string good_data() {
 }
 
 std::vector<std::string> calibrate_args(const std::string& data, const std::string& out = "cal") {
-  return {"calibrate", "--data", data, "--fit", "kappa,mu", "--fix", "e_n=0.9", "--out", out, "--no-plots",
-          "--max-steps-per-tc", "300", "--kn", "1e4"};
+  return {"calibrate",          "--data", data,   "--fit", "kappa,mu", "--fix", "e_n=0.9", "--out", out, "--no-plots",
+          "--max-steps-per-tc", "300",    "--kn", "1e4"};
 }
 
 TEST(CalibrateCli, FitsTheExampleAndWritesEveryOutput) {
@@ -42,7 +42,8 @@ TEST(CalibrateCli, FitsTheExampleAndWritesEveryOutput) {
   write(w / "data.csv", good_data());
   const auto r = run_stickslip(calibrate_args("data.csv"), w);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"calibration.json", "fit.csv", "law.json", "lammps.in"}) EXPECT_TRUE(fs::exists(w / "cal" / f)) << f;
+  for (const char* f : {"calibration.json", "fit.csv", "law.json", "lammps.in"})
+    EXPECT_TRUE(fs::exists(w / "cal" / f)) << f;
   const auto j = nlohmann::json::parse(slurp(w / "cal" / "calibration.json"));
   EXPECT_NEAR(j["best"]["kappa"]["value"].get<double>(), 0.75, 4 * j["best"]["kappa"]["stderr"].get<double>() + 1e-3);
   EXPECT_NEAR(j["best"]["mu"]["value"].get<double>(), 0.3, 4 * j["best"]["mu"]["stderr"].get<double>() + 1e-3);
@@ -74,12 +75,13 @@ TEST(CalibrateCli, FittedLawRunsAsIsInTheBed) {
   const fs::path w = fresh_test_dir();
   write(w / "data.csv", good_data());
   ASSERT_EQ(run_stickslip(calibrate_args("data.csv"), w).exit_code, 0);
-  const auto bed = run_stickslip({"bed", "--scene", "cal/law.json", "--time", "0.1", "--out", "bed", "--quiet",
-                                  "--no-plots"}, w);
+  const auto bed =
+      run_stickslip({"bed", "--scene", "cal/law.json", "--time", "0.1", "--out", "bed", "--quiet", "--no-plots"}, w);
   ASSERT_EQ(bed.exit_code, 0) << bed.err;
   const auto summary = nlohmann::json::parse(slurp(w / "bed" / "summary.json"));
   const auto law = nlohmann::json::parse(slurp(w / "cal" / "law.json"))["law"];
-  EXPECT_EQ(summary.dump().find("\"kappa\":" + law["kappa"].dump()) != std::string::npos, true) << summary.dump().substr(0, 400);
+  EXPECT_EQ(summary.dump().find("\"kappa\":" + law["kappa"].dump()) != std::string::npos, true)
+      << summary.dump().substr(0, 400);
 }
 
 struct BadCase {
@@ -104,16 +106,21 @@ TEST(CalibrateCli, RefusesEveryBadInputByNameAndWritesNothing) {
       {h + "10,nan\n20,0.7\n", {}, "e_t (row 1)"},
       {h + "10,0.8\n20,abc\n", {}, "--data row 2 e_t"},
       {h + "10,0.8\n20,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9,mu=0.3"}, "--fix mu"},
-      {"angle,e_t,e_n\n10,0.8,0.9\n20,0.7,0.9\n30,0.7,0.9\n", {"--fit", "kappa,mu,e_n", "--bounds", "e_n=0.2:0.5"},
+      {"angle,e_t,e_n\n10,0.8,0.9\n20,0.7,0.9\n30,0.7,0.9\n",
+       {"--fit", "kappa,mu,e_n", "--bounds", "e_n=0.2:0.5"},
        "--bounds e_n"},
       {h + "10,0.8\n20,0.7\n", {"--fit", "kappa,spin", "--fix", "e_n=0.9"}, "--fit"},
       {h + "10,0.8\n20,0.7\n", {"--fit", "kappa,mu"}, "e_n"},
-      {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--dt-tolerance", "0"}, "--dt-tolerance"},
+      {h + "10,0.8\n20,0.7\n30,0.7\n",
+       {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--dt-tolerance", "0"},
+       "--dt-tolerance"},
       {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--end", "sometimes"}, "--end"},
       // 1e-400 was "not a number"; it is one, which a double cannot hold.
-      {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa", "--fix", "e_n=0.9,mu=1e-400"},
+      {h + "10,0.8\n20,0.7\n30,0.7\n",
+       {"--fit", "kappa", "--fix", "e_n=0.9,mu=1e-400"},
        "--fix mu = 1e-400 is not accepted; required: 0 or a number of magnitude >= 2.2250738585072014e-308"},
-      {h + "10,0.8\n20,0.7\n30,0.7\n", {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--bounds", "mu=0:1e400"},
+      {h + "10,0.8\n20,0.7\n30,0.7\n",
+       {"--fit", "kappa,mu", "--fix", "e_n=0.9", "--bounds", "mu=0:1e400"},
        "--bounds mu upper = 1e400 is not accepted; required: a number of magnitude <= 1.7976931348623157e+308"},
   };
   for (const auto& c : cases) {
@@ -139,14 +146,16 @@ TEST(CalibrateCli, UnitsBeyondTheRangeTheContactCanBeIntegratedInAreRefused) {
   const fs::path w = fresh_test_dir();
   write(w / "data.csv", good_data());
   const auto with_units = [](const std::vector<std::string>& units, const std::string& out) {
-    std::vector<std::string> args{"calibrate", "--data", "data.csv", "--fit", "kappa,mu", "--fix", "e_n=0.9",
-                                  "--out", out, "--no-plots"};
+    std::vector<std::string> args{"calibrate", "--data",  "data.csv", "--fit", "kappa,mu",
+                                  "--fix",     "e_n=0.9", "--out",    out,     "--no-plots"};
     args.insert(args.end(), units.begin(), units.end());
     return args;
   };
-  for (const auto& [option, value, shown] : std::vector<std::tuple<std::string, std::string, std::string>>{
-           {"--mass", "1e-300", "1e-300"}, {"--diameter", "1e-300", "1e-300"}, {"--kn", "1e101", "1e+101"},
-           {"--mass", "1e300", "1e+300"}}) {
+  for (const auto& [option, value, shown] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{{"--mass", "1e-300", "1e-300"},
+                                                                      {"--diameter", "1e-300", "1e-300"},
+                                                                      {"--kn", "1e101", "1e+101"},
+                                                                      {"--mass", "1e300", "1e+300"}}) {
     const auto r = run_stickslip(with_units({option, value}, "cal"), w);
     EXPECT_EQ(r.exit_code, 2) << option << " " << value << ": " << r.err;
     EXPECT_NE(r.err.find(fmt::format("parameter {} = {} is out of range; allowed: [1e-100, 1e100]", option, shown)),

@@ -12,8 +12,8 @@ using stickslip::testing::fresh_test_dir;
 using stickslip::testing::run_stickslip;
 
 TEST(MainCli, UnknownSubcommandOrOptionExitsTwo) {
-  for (const auto& args : std::vector<std::vector<std::string>>{{"--no-such-option"}, {"table", "--kappa"},
-                                                                {"precision", "--nope"}, {"bed", "--time", "x"}}) {
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--no-such-option"}, {"table", "--kappa"}, {"precision", "--nope"}, {"bed", "--time", "x"}}) {
     const auto r = run_stickslip(args);
     EXPECT_EQ(r.exit_code, 2) << args.front() << ": " << r.err;
     EXPECT_FALSE(r.err.empty());

@@ -52,17 +52,23 @@ Table read_table(const fs::path& file) {
     std::string cell;
     bool quoted = false;
     for (char c : line) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) cells.push_back(std::exchange(cell, ""));
-      else cell += c;
+      if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        cells.push_back(std::exchange(cell, ""));
+      else
+        cell += c;
     }
     cells.push_back(cell);
     return cells;
   };
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind('#', 0) == 0) t.comments.push_back(line);
-    else if (t.header.empty()) t.header = split(line);
-    else t.rows.push_back(split(line));
+    if (line.rfind('#', 0) == 0)
+      t.comments.push_back(line);
+    else if (t.header.empty())
+      t.header = split(line);
+    else
+      t.rows.push_back(split(line));
   }
   return t;
 }
@@ -75,7 +81,7 @@ bool wall_dependent(const std::string& column) {
 // The table with the wall-dependent columns removed.
 std::vector<std::vector<std::string>> comparable(const Table& t) {
   std::vector<std::vector<std::string>> out;
-  for (const auto& r : std::vector<std::vector<std::string>>{{t.header}} ) out.push_back(r);
+  for (const auto& r : std::vector<std::vector<std::string>>{{t.header}}) out.push_back(r);
   for (const auto& r : t.rows) out.push_back(r);
   for (auto& r : out) {
     std::vector<std::string> kept;
@@ -132,9 +138,12 @@ TEST(SweepCli, ATwoByTwoSweepWritesFourPointsAndTheirSummariesAsRows) {
       ASSERT_TRUE(columns.count(k)) << "column " << k << " missing";
       const std::size_t c = std::find(t.header.begin(), t.header.end(), k) - t.header.begin();
       const std::string& cell = t.rows[i][c];
-      if (v.is_null()) EXPECT_EQ(cell, "") << k;
-      else if (v.is_string()) EXPECT_EQ(cell, v.get<std::string>()) << k;
-      else EXPECT_EQ(json::parse(cell), v) << k << " of point " << id;
+      if (v.is_null())
+        EXPECT_EQ(cell, "") << k;
+      else if (v.is_string())
+        EXPECT_EQ(cell, v.get<std::string>()) << k;
+      else
+        EXPECT_EQ(json::parse(cell), v) << k << " of point " << id;
     }
   }
 }
@@ -269,8 +278,9 @@ TEST(SweepCli, KeepKeepsContactsAndCheckpointsOfFinishedPoints) {
 // wall's amplitude (not the law) build it once, on two threads; a second law builds a second.
 TEST(SweepCli, PointsOfOneLawShareOneCollisionMapBuild) {
   const fs::path w = fresh_test_dir();
-  const std::vector<std::string> base{"sweep", "--scene", kScene, "--no-plots", "--quiet", "--jobs", "2",
-                                      "--set", "engine=event", "--set", "stages.1.duration=0.2"};
+  const std::vector<std::string> base{
+      "sweep", "--scene",      kScene,  "--no-plots",           "--quiet", "--jobs", "2",
+      "--set", "engine=event", "--set", "stages.1.duration=0.2"};
   auto args = [&](const std::string& out, const std::vector<std::string>& vary) {
     auto a = base;
     a.insert(a.end(), {"--out", out});

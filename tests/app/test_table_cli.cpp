@@ -40,8 +40,8 @@ TEST(TableCli, WritesTheTableAndTheBoundaries) {
 
 TEST(TableCli, RefusesBadFrictionAndWritesNothing) {
   const fs::path dir = fresh_test_dir();
-  const std::vector<std::string> args{"table", "--kappa", "0.5", "--mu", "-1", "--en", "0.9", "--angles", "5",
-                                      "--out", "t.csv"};
+  const std::vector<std::string> args{"table", "--kappa",  "0.5", "--mu",  "-1",   "--en",
+                                      "0.9",   "--angles", "5",   "--out", "t.csv"};
   expect_refused(run_stickslip(args, dir), "mu");
   EXPECT_TRUE(listing(dir).empty());
 }
@@ -89,8 +89,9 @@ TEST(TableCli, NumbersThatUnderflowOrOverflowADoubleAreRefusedByName) {
   const std::vector<std::string> base{"table", "--mu", "0.5", "--en", "0.9", "--out", "t.csv"};
   expect_refused(run_stickslip(with(base, {"--kappa", "0.5", "1e-400", "--angles", "30"}), dir),
                  "parameter --kappa = 1e-400 is not accepted; required: 0 or a number of magnitude");
-  expect_refused(run_stickslip(with(base, {"--kappa", "0.5", "--angles", "30", "1e400"}), dir),
-                 "parameter --angles = 1e400 is not accepted; required: a number of magnitude <= 1.7976931348623157e+308");
+  expect_refused(
+      run_stickslip(with(base, {"--kappa", "0.5", "--angles", "30", "1e400"}), dir),
+      "parameter --angles = 1e400 is not accepted; required: a number of magnitude <= 1.7976931348623157e+308");
   expect_refused(run_stickslip(with(base, {"--kappa", "0.5", "--angles", "30", "--rtol", "1e-330"}), dir),
                  "parameter --rtol = 1e-330");
   EXPECT_TRUE(listing(dir).empty());

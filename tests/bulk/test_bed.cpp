@@ -134,7 +134,7 @@ TEST(BedPhysics, DiluteSmoothBedFollowsEq6) {
   s.law.damping_input = contact::DampingInput::gamma_per_unit_mass;
   const double zeta = contact::damping_ratio_for_restitution(0.9);
   s.law.gamma_n = 2.0 * zeta * std::sqrt(s.law.k_n / (0.5 * s.law.mass));  // pair contacts: e_n = 0.9
-  s.gamma_n_wall = 0.0;                                                      // elastic base
+  s.gamma_n_wall = 0.0;                                                    // elastic base
   s.stages = {Stage{"settle", 400.0, 10.0, false}, Stage{"sample", 300.0, 10.0, true}};
   Bed bed(s);
   bed.run({}, {});
@@ -144,8 +144,7 @@ TEST(BedPhysics, DiluteSmoothBedFollowsEq6) {
   RecordProperty("U0sq_over_To_over_eq6", std::to_string(ratio));
   EXPECT_GT(st.T_o_fit_stderr, 0.0);
   EXPECT_LT(st.T_o_fit_stderr, 0.15 * st.T_o_fit);
-  EXPECT_NEAR(ratio, 1.0, 0.3) << "T_o_fit " << st.T_o_fit << " +- " << st.T_o_fit_stderr << ", eq. (6) "
-                               << st.T_o_eq6;
+  EXPECT_NEAR(ratio, 1.0, 0.3) << "T_o_fit " << st.T_o_fit << " +- " << st.T_o_fit_stderr << ", eq. (6) " << st.T_o_eq6;
   EXPECT_NEAR(st.T_o_eq6, std::sqrt(2.0) * u0 * u0 / (std::numbers::pi * eps), 1e-9 * st.T_o_eq6);
 }
 
@@ -296,7 +295,8 @@ std::string printf_row(const ContactRecord& r) {
   std::fprintf(f, "%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g", r.i, r.j, kind, r.t_start, r.t_end, r.normal.x, r.normal.y,
                r.normal.z);
   for (const collision::BodyState* s : {&r.pre, &r.post})
-    for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j}) std::fprintf(f, ",%.9g,%.9g,%.9g", v->x, v->y, v->z);
+    for (const Vec3* v : {&s->v_i, &s->v_j, &s->omega_i, &s->omega_j})
+      std::fprintf(f, ",%.9g,%.9g,%.9g", v->x, v->y, v->z);
   std::fprintf(f, ",%.9g,%.6f,%.9g,%.9g,%d,%s,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.speed, r.impact_angle_deg, r.e_n,
                r.beta, r.binary ? 1 : 0, std::string(collision::to_string(r.regime)).c_str(), r.sliding_fraction,
                r.delta_E, r.delta_translational, r.delta_rotational, r.exchange, r.theta, r.delta_E_tangential);
@@ -325,10 +325,24 @@ std::string row_of(const ContactRecord& r) {
 }
 
 TEST(ContactsCsv, RowsAreTheTextOfPrintfFormats) {
-  const double values[] = {0.0, -0.0, 1.0, -1.0 / 3.0, 2.0 / 3.0 * 1e-300, 6.02214076e23, 1e300, -1.7976931348623157e308,
-                           4.9e-324, 123456789.0, 1234567890.0, 0.000123456789012, 89.9999995, 0.5,
-                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                           std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()};
+  const double values[] = {0.0,
+                           -0.0,
+                           1.0,
+                           -1.0 / 3.0,
+                           2.0 / 3.0 * 1e-300,
+                           6.02214076e23,
+                           1e300,
+                           -1.7976931348623157e308,
+                           4.9e-324,
+                           123456789.0,
+                           1234567890.0,
+                           0.000123456789012,
+                           89.9999995,
+                           0.5,
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN(),
+                           -std::numeric_limits<double>::quiet_NaN()};
   const int n = static_cast<int>(std::size(values));
   for (int shift = 0; shift < n; ++shift) {
     auto v = [&](int k) { return values[(k + shift) % n]; };

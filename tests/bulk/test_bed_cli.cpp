@@ -52,8 +52,8 @@ TEST(BedCliOutputs, AnExistingDirectoryOfAnotherRunIsRefusedUnlessForced) {
   const fs::path w = fresh_test_dir();
   ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "run", "--quiet", "--no-plots"}, w).exit_code, 0);
   const std::string first = stickslip::testing::slurp(w / "run" / "checkpoint.bin");
-  const auto refused = run_stickslip(
-      {"bed", "--scene", kScene, "--set", "seed=7", "--out", "run", "--quiet", "--no-plots"}, w);
+  const auto refused =
+      run_stickslip({"bed", "--scene", kScene, "--set", "seed=7", "--out", "run", "--quiet", "--no-plots"}, w);
   EXPECT_EQ(refused.exit_code, 2) << refused.err;
   EXPECT_TRUE(contains(refused.err, "run")) << refused.err;
   EXPECT_TRUE(contains(refused.err, "--force")) << refused.err;
@@ -82,8 +82,8 @@ TEST(BedCliOutputs, AnExistingFileAsOutIsRefusedBeforeTheRun) {
 // finishes with its own files only.
 TEST(BedCliOutputs, ASecondConcurrentRunIntoTheSameDirectoryIsRefused) {
   const fs::path w = fresh_test_dir();
-  Process first({"bed", "--scene", kScene, "--set", "stages.1.duration=6", "--out", "run", "--quiet", "--no-plots"},
-                w, "first");
+  Process first({"bed", "--scene", kScene, "--set", "stages.1.duration=6", "--out", "run", "--quiet", "--no-plots"}, w,
+                "first");
   // Wait until the first holds the lock.
   bool locked = false;
   for (int i = 0; i < 400 && !locked; ++i) {
@@ -113,7 +113,7 @@ TEST(BedCliOutputs, ASecondConcurrentRunIntoTheSameDirectoryIsRefused) {
 // sibling; a restart removes the temporaries and finishes bitwise as the uninterrupted run.
 TEST(BedCliOutputs, AKillAtAnyMomentLeavesACompleteDirectory) {
   const fs::path w = fresh_test_dir();
-  const std::vector<std::string> run_args{"bed",    "--scene", kScene,    "--set",   "checkpoint_interval=0.02",
+  const std::vector<std::string> run_args{"bed",     "--scene",   kScene, "--set", "checkpoint_interval=0.02",
                                           "--quiet", "--no-plots"};
   auto args_out = [&](const std::string& out) {
     auto a = run_args;
@@ -170,7 +170,9 @@ TEST(BedCliBlowUp, ABlowUpStopsWithAMessageAndKeepsTheLastGoodCheckpoint) {
   EXPECT_NO_THROW(check_blow_up(kept.scene(), Particles{kept.position(), kept.velocity(), kept.omega()}, kept.clock()));
 }
 
-nlohmann::json summary_of(const fs::path& dir) { return nlohmann::json::parse(stickslip::testing::slurp(dir / "summary.json")); }
+nlohmann::json summary_of(const fs::path& dir) {
+  return nlohmann::json::parse(stickslip::testing::slurp(dir / "summary.json"));
+}
 
 bool has_note(const nlohmann::json& summary, const std::string& part) {
   for (const auto& n : summary.at("notes"))
@@ -181,8 +183,8 @@ bool has_note(const nlohmann::json& summary, const std::string& part) {
 // A bad --set value or an unknown key: refused by name, exit 2, no output directory.
 TEST(BedCli, BadSettingsAreRefusedByNameWithNothingWritten) {
   const fs::path w = fresh_test_dir();
-  for (const auto& [setting, name] : std::vector<std::pair<std::string, std::string>>{{"law.mu=-1", "law.mu"},
-                                                                                     {"law.muu=1", "law.muu"}}) {
+  for (const auto& [setting, name] :
+       std::vector<std::pair<std::string, std::string>>{{"law.mu=-1", "law.mu"}, {"law.muu=1", "law.muu"}}) {
     const auto r = run_stickslip({"bed", "--set", setting, "--out", "run", "--quiet", "--no-plots"}, w);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_TRUE(contains(r.err, "parameter " + name)) << r.err;
@@ -197,12 +199,13 @@ TEST(BedCli, BadSettingsAreRefusedByNameWithNothingWritten) {
 TEST(BedCli, ARestartIsBitwiseIdenticalAndATruncatedCheckpointIsRefused) {
   const fs::path w = fresh_test_dir();
   ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "full", "--quiet", "--no-plots"}, w).exit_code, 0);
-  ASSERT_EQ(
-      run_stickslip({"bed", "--scene", kScene, "--out", "split", "--quiet", "--no-plots", "--stop-at", "1.3"}, w).exit_code,
-      0);
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "split", "--quiet", "--no-plots", "--stop-at", "1.3"}, w)
+                .exit_code,
+            0);
   EXPECT_EQ(files_in(w / "split"), std::set<std::string>{"checkpoint.bin"});
   ASSERT_EQ(run_stickslip({"bed", "--restart", "split", "--quiet", "--no-plots"}, w).exit_code, 0);
-  EXPECT_EQ(stickslip::testing::slurp(w / "full" / "checkpoint.bin"), stickslip::testing::slurp(w / "split" / "checkpoint.bin"));
+  EXPECT_EQ(stickslip::testing::slurp(w / "full" / "checkpoint.bin"),
+            stickslip::testing::slurp(w / "split" / "checkpoint.bin"));
   auto records = [](const fs::path& csv) {
     std::string out;
     std::istringstream lines(stickslip::testing::slurp(csv));
@@ -214,9 +217,9 @@ TEST(BedCli, ARestartIsBitwiseIdenticalAndATruncatedCheckpointIsRefused) {
   const auto full = records(w / "full" / "contacts.csv"), split = records(w / "split" / "contacts.csv");
   EXPECT_EQ(full.first, split.first);
   EXPECT_GT(full.second, 10);
-  ASSERT_EQ(
-      run_stickslip({"bed", "--scene", kScene, "--out", "bad", "--quiet", "--no-plots", "--stop-at", "0.5"}, w).exit_code,
-      0);
+  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "bad", "--quiet", "--no-plots", "--stop-at", "0.5"}, w)
+                .exit_code,
+            0);
   const std::string bytes = stickslip::testing::slurp(w / "bad" / "checkpoint.bin");
   std::ofstream(w / "bad" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes.substr(0, 1000);
   const auto r = run_stickslip({"bed", "--restart", "bad", "--quiet", "--no-plots"}, w);
@@ -228,8 +231,8 @@ TEST(BedCli, ARestartIsBitwiseIdenticalAndATruncatedCheckpointIsRefused) {
 // Defect 1: a plan whose sampling stages take no sample crashed in write_outputs (exit 139).
 TEST(BedCliDefects, ARunWithoutSamplesWritesNullStatisticsNotACrash) {
   const fs::path w = fresh_test_dir();
-  for (const auto& extra : std::vector<std::vector<std::string>>{{"--time", "0.04"},
-                                                                 {"--time", "0.1", "--set", "sample_interval=100"}}) {
+  for (const auto& extra :
+       std::vector<std::vector<std::string>>{{"--time", "0.04"}, {"--time", "0.1", "--set", "sample_interval=100"}}) {
     fs::remove_all(w / "run");
     std::vector<std::string> args{"bed", "--out", "run", "--quiet", "--no-plots"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -246,14 +249,19 @@ TEST(BedCliDefects, ARunWithoutSamplesWritesNullStatisticsNotACrash) {
 // Defect 9: values that were silently ignored are refused by name (exit 2), nothing written.
 TEST(BedCliDefects, BadOptionValuesAreRefusedByName) {
   const fs::path w = fresh_test_dir();
-  ASSERT_EQ(run_stickslip({"bed", "--scene", kScene, "--out", "stopped", "--stop-at", "0.3", "--quiet", "--no-plots"}, w)
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_stickslip({"bed", "--scene", kScene, "--out", "stopped", "--stop-at", "0.3", "--quiet", "--no-plots"}, w)
+          .exit_code,
+      0);
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--time", "0"}, "--time"},          {{"--time", "-1"}, "--time"},
-      {{"--time", "nan"}, "--time"},        {{"--stop-at", "-1"}, "--stop-at"},
-      {{"--stop-at", "nan"}, "--stop-at"},  {{"--restart", ""}, "--restart"},
-      {{"--scene", ""}, "--scene"},         {{"--export-lammps", ""}, "--export-lammps"},
+      {{"--time", "0"}, "--time"},
+      {{"--time", "-1"}, "--time"},
+      {{"--time", "nan"}, "--time"},
+      {{"--stop-at", "-1"}, "--stop-at"},
+      {{"--stop-at", "nan"}, "--stop-at"},
+      {{"--restart", ""}, "--restart"},
+      {{"--scene", ""}, "--scene"},
+      {{"--export-lammps", ""}, "--export-lammps"},
       {{"--restart", "stopped", "--time", "-1"}, "--time"},
   };
   for (const auto& [extra, name] : cases) {
@@ -447,7 +455,8 @@ std::string find_lmp() {
 // same scene from the same state. The stages differ in dt, so the deck re-phases its wall.
 TEST(LammpsLoop, ATinySceneRunByLammpsIsAnalysedLikeTheBed) {
   const std::string lmp = find_lmp();
-  if (lmp.empty()) GTEST_SKIP() << "lmp (LAMMPS) is not on PATH: install Debian's lammps to run the export -> lmp -> analyze loop";
+  if (lmp.empty())
+    GTEST_SKIP() << "lmp (LAMMPS) is not on PATH: install Debian's lammps to run the export -> lmp -> analyze loop";
   const fs::path w = fresh_test_dir();
   const std::vector<std::string> scene = {
       "--scene", kScene, "--set",

@@ -90,17 +90,16 @@ TEST(BedCliLimits, AnInitialEnergyAboveTheBlowUpBoundIsRefused) {
 // event_map = verlet the map's own integrator does, on event_map_steps_per_tc.
 TEST(BedCliLimits, TheStabilityLimitBindsOnlyTheIntegratorsThatStep) {
   const fs::path w = fresh_test_dir();
-  const auto r = run_stickslip({"bed", "--scene", kScene, "--set", "engine=\"event\"", "--set", "law.kappa=1000",
-                                "--set", "stages.0.steps_per_tc=5", "--time", "0.2", "--out", "run", "--quiet",
-                                "--no-plots"},
-                               w);
+  const auto r =
+      run_stickslip({"bed", "--scene", kScene, "--set", "engine=\"event\"", "--set", "law.kappa=1000", "--set",
+                     "stages.0.steps_per_tc=5", "--time", "0.2", "--out", "run", "--quiet", "--no-plots"},
+                    w);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(summary_of(w / "run").at("engine"), "event");
   expect_refused({{{"law.kappa=1000", "stages.0.steps_per_tc=5"}, "stages.0.steps_per_tc"},
                   {{"engine=\"event\"", "event_map=\"verlet\"", "law.kappa=1000", "event_map_steps_per_tc=6"},
                    "event_map_steps_per_tc"}});
 }
-
 
 // `stickslip ARGS...` in w, killed after `seconds` (exit 124 then).
 stickslip::testing::CliResult run_within(const std::vector<std::string>& args, const fs::path& w, int seconds) {
@@ -183,8 +182,9 @@ TEST(BedCliLimits, ANumberOfASceneFileOrOptionThatUnderflowsOrOverflowsIsRefused
   const fs::path w = fresh_test_dir();
   const std::vector<std::pair<std::string, std::string>> files{
       {R"({"law": {"mu": 1e-400}})", "parameter law.mu = 1e-400 is not accepted; required: 0 or a number of magnitude"},
-      {R"({"top_wall_height": 1e400})", "parameter top_wall_height = 1e400 is not accepted; required: a number of "
-                                        "magnitude <= 1.7976931348623157e+308 (it overflows a double)"},
+      {R"({"top_wall_height": 1e400})",
+       "parameter top_wall_height = 1e400 is not accepted; required: a number of "
+       "magnitude <= 1.7976931348623157e+308 (it overflows a double)"},
       {R"({"stages": [{"name": "a", "duration": 1, "steps_per_tc": 20, "sample": false},
                       {"name": "b", "duration": 2.5e-324, "steps_per_tc": 20, "sample": true}]})",
        "parameter stages.1.duration = 2.5e-324"}};
@@ -288,7 +288,7 @@ TEST(BedCliLimits, ANewlineInAnArgumentStaysInsideTheCommandHeader) {
     bool command = false;
     while (std::getline(in, line) && line.rfind('#', 0) == 0) command = command || contains(line, "$'run\\nx'");
     EXPECT_TRUE(command) << csv;
-    EXPECT_EQ(line.find('#'), std::string::npos) << csv;             // the column line
+    EXPECT_EQ(line.find('#'), std::string::npos) << csv;  // the column line
     EXPECT_TRUE(contains(line, ",") && !contains(line, "x'")) << csv << ": " << line;
   }
 }

@@ -18,10 +18,10 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 
 // One sphere resting on a still wall, pressed by gravity (δ_eq = m g/k_n), displaced by 1e-6 of
 // δ_eq (so that an unstable
-// mode grows a millionfold before the sphere leaves the wall): the normal mode ω_0 = √(k_n/m), damping ratio ζ = γ_n/(2ω_0) given directly. Velocity
-// Verlet with the damping at half-step velocities is stable iff ω_0 dt < 2(√(1+ζ²) − ζ).
-// Runs at dt = factor · dt_max (the soft engine's own step; validation is bypassed on purpose)
-// and returns the largest |δ − δ_eq| over steps 19000–20000 over that of steps 1–50 (more than one beat of the mode near ω dt = 2)
+// mode grows a millionfold before the sphere leaves the wall): the normal mode ω_0 = √(k_n/m), damping ratio ζ =
+// γ_n/(2ω_0) given directly. Velocity Verlet with the damping at half-step velocities is stable iff ω_0 dt < 2(√(1+ζ²)
+// − ζ). Runs at dt = factor · dt_max (the soft engine's own step; validation is bypassed on purpose) and returns the
+// largest |δ − δ_eq| over steps 19000–20000 over that of steps 1–50 (more than one beat of the mode near ω dt = 2)
 // (infinite if the sphere was thrown out of the box).
 double resting_sphere_growth(double zeta, double factor) {
   Scene s = default_scene();
@@ -85,7 +85,7 @@ TEST(BedStability, StepsAboveTheLimitAreRefusedByName) {
     }
     return "";
   };
-  EXPECT_EQ(refused_name({"law.kappa=20", "law.mu=1e6"}), "stages.0.steps_per_tc");   // N > 13.1
+  EXPECT_EQ(refused_name({"law.kappa=20", "law.mu=1e6"}), "stages.0.steps_per_tc");           // N > 13.1
   EXPECT_EQ(refused_name({"law.gamma_t_ratio=100", "law.mu=1e6"}), "stages.0.steps_per_tc");  // damped tangential
   EXPECT_EQ(refused_name({"law.e_n=1e-6", "stages.0.steps_per_tc=5"}), "stages.0.steps_per_tc");
   EXPECT_EQ(refused_name({"law.kappa=8", "stages.1.steps_per_tc=5"}), "stages.1.steps_per_tc");

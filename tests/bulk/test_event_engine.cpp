@@ -70,8 +70,8 @@ TEST(EventEngine, PairCollisionsConserveLinearAndAngularMomentum) {
     EXPECT_LT(norm(-m * d * cross(r.normal, dvi) + inertia * (dwi + dwj)), 1e-13 * m * d * scale);
     // The map's outcome is what was applied: e_n and β measured from pre/post are the map's.
     if (r.binary) {
-      const auto p = dynamic_cast<const EventEngine&>(bed.engine()).map().at(contact::ContactKind::pair,
-                                                                             r.impact_angle_deg);
+      const auto p =
+          dynamic_cast<const EventEngine&>(bed.engine()).map().at(contact::ContactKind::pair, r.impact_angle_deg);
       EXPECT_NEAR(r.e_n, p.e_n, 1e-9);
       if (r.impact_angle_deg > 1e-3) {
         EXPECT_NEAR(r.beta, p.beta, 1e-8);

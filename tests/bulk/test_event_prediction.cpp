@@ -35,7 +35,12 @@ struct LongGap {
   ld base, vz, t0, g, a, omega;
   bool sine;
   LongGap(double z0, double vz_, double t0_, double g_, const VibratingWall& w)
-      : base(ld(z0) - ld(kR)), vz(vz_), t0(t0_), g(g_), a(w.amplitude), omega(2.0 * std::numbers::pi * w.frequency),
+      : base(ld(z0) - ld(kR)),
+        vz(vz_),
+        t0(t0_),
+        g(g_),
+        a(w.amplitude),
+        omega(2.0 * std::numbers::pi * w.frequency),
         sine(w.motion == WallMotion::sine) {}
   ld wall(ld t) const { return sine ? a * sinl(omega * t) : a * (1.0L - cosl(omega * t)); }
   ld wall_velocity(ld t) const { return sine ? a * omega * cosl(omega * t) : a * omega * sinl(omega * t); }
@@ -233,7 +238,8 @@ TEST(BottomWall, HoveringParticleWithoutGravityIsMetWhenTheRisingWallReachesIt) 
     const double c = level(rng) * w.amplitude;
     const double first = std::asin(c / w.amplitude);
     // Start while the wall is below c: phase in (π − asin, 2π + asin), plus whole periods.
-    const double phase0 = std::numbers::pi - first + below(rng) * (std::numbers::pi + 2 * first) + 2 * std::numbers::pi * (i % 7);
+    const double phase0 =
+        std::numbers::pi - first + below(rng) * (std::numbers::pi + 2 * first) + 2 * std::numbers::pi * (i % 7);
     const double t0 = phase0 / omega;
     const double expected = (first + 2 * std::numbers::pi * (i % 7 + 1)) / omega;
     const WallHit hit = predict_bottom_wall(kR + c, 0.0, t0, kNever, kR, 0.0, w);
@@ -416,8 +422,8 @@ TEST(BottomWall, ChatteringNeverRepeatsNorMissesACollision) {
     int bounces = 0, lift_offs = 0;
     for (int traj = 0; traj < 10; ++traj) {
       const double t_start = start(rng);
-      FreeFlight p{{0, 0, kR + w.position(t_start) + 1e-3 * u(rng)}, {0, 0, w.velocity(t_start) - 0.1 * u(rng)},
-                   t_start};
+      FreeFlight p{
+          {0, 0, kR + w.position(t_start) + 1e-3 * u(rng)}, {0, 0, w.velocity(t_start) - 0.1 * u(rng)}, t_start};
       bool riding = false;
       for (int k = 0; k < 300; ++k) {
         const double t_max = p.t + 100.0;
@@ -445,8 +451,8 @@ TEST(BottomWall, ChatteringNeverRepeatsNorMissesACollision) {
         }
       }
     }
-    std::printf("chatter A=%g f=%g %s: %d bounces, %d lift-offs, worst |dt|/tol = %.2e\n", w.amplitude,
-                w.frequency, std::string(to_string(w.motion)).c_str(), bounces, lift_offs, st.worst);
+    std::printf("chatter A=%g f=%g %s: %d bounces, %d lift-offs, worst |dt|/tol = %.2e\n", w.amplitude, w.frequency,
+                std::string(to_string(w.motion)).c_str(), bounces, lift_offs, st.worst);
     EXPECT_EQ(bounces, 3000);
     EXPECT_GT(lift_offs, 10);
   }
@@ -482,7 +488,7 @@ TEST(TopWall, JustCollidedOverlappingAndApexCases) {
   const double H = 10.0, t0 = 1.5;
   for (double over : {0.0, 1e-16, -1e-16}) {
     const double z0 = H - kR + over;
-    EXPECT_EQ(predict_top_wall(z0, -2.0, t0, kR, kG, H), kNever);  // leaving after a collision
+    EXPECT_EQ(predict_top_wall(z0, -2.0, t0, kR, kG, H), kNever);             // leaving after a collision
     EXPECT_EQ(predict_top_wall(z0, 2.0, t0, kR, kG, H) <= t0 + 1e-15, true);  // approaching: at once
   }
   EXPECT_EQ(predict_top_wall(H - kR + 1e-12, 2.0, t0, kR, kG, H), t0);
@@ -594,8 +600,8 @@ bool same_event(const Event& x, const Event& y) {
 
 std::string text(const Event& e) {
   char s[160];
-  std::snprintf(s, sizeof s, "{t = %.17g, type %d, a %d, b %d, counts %llu %llu}", e.time, static_cast<int>(e.type), e.a,
-                e.b, static_cast<unsigned long long>(e.count_a), static_cast<unsigned long long>(e.count_b));
+  std::snprintf(s, sizeof s, "{t = %.17g, type %d, a %d, b %d, counts %llu %llu}", e.time, static_cast<int>(e.type),
+                e.a, e.b, static_cast<unsigned long long>(e.count_a), static_cast<unsigned long long>(e.count_b));
   return s;
 }
 
@@ -624,7 +630,8 @@ template <class Stale>
                : ::testing::AssertionSuccess();
   const Event want = *std::min_element(valid.begin(), valid.end(), earlier);
   if (!got) return ::testing::AssertionFailure() << "popped nothing, want " << text(want);
-  if (!same_event(*got, want)) return ::testing::AssertionFailure() << "popped " << text(*got) << ", want " << text(want);
+  if (!same_event(*got, want))
+    return ::testing::AssertionFailure() << "popped " << text(*got) << ", want " << text(want);
   if (want.type == EventType::cell_crossing)
     crossing[want.a].reset();
   else
@@ -658,8 +665,8 @@ TEST(Calendar, InvalidatedParticlesEventsAreDropped) {
   c.schedule(2.0, EventType::bottom_wall, 1);
   c.schedule(3.0, EventType::pair_collision, 2, 3);
   c.schedule(4.0, EventType::wall_zone, kNoParticle);  // an event of no particle: in a list of its own
-  c.invalidate(1);  // particle 1 changed: both of its events are stale
-  c.schedule(5.0, EventType::bottom_wall, 1);  // its new prediction is valid
+  c.invalidate(1);                                     // particle 1 changed: both of its events are stale
+  c.schedule(5.0, EventType::bottom_wall, 1);          // its new prediction is valid
   EXPECT_EQ(c.size(), 5u);
   const auto peeked = c.peek();
   ASSERT_TRUE(peeked);
@@ -690,9 +697,12 @@ TEST(Calendar, TiesAreBrokenByTypeThenParticlesWhateverTheSchedulingOrder) {
     EventType type;
     std::int32_t a, b;
   };
-  const std::vector<Item> items{{EventType::bottom_wall, 5, kNoParticle}, {EventType::pair_collision, 3, 7},
-                                {EventType::pair_collision, 3, 2},        {EventType::top_wall, 1, kNoParticle},
-                                {EventType::bottom_wall, 2, kNoParticle}, {EventType::pair_collision, 1, 9},
+  const std::vector<Item> items{{EventType::bottom_wall, 5, kNoParticle},
+                                {EventType::pair_collision, 3, 7},
+                                {EventType::pair_collision, 3, 2},
+                                {EventType::top_wall, 1, kNoParticle},
+                                {EventType::bottom_wall, 2, kNoParticle},
+                                {EventType::pair_collision, 1, 9},
                                 {EventType::wall_zone, kNoParticle, kNoParticle}};
   std::vector<Event> first;
   std::mt19937_64 rng(6);
@@ -731,7 +741,7 @@ TEST(Calendar, TiesAreBrokenByTypeThenParticlesWhateverTheSchedulingOrder) {
 TEST(Calendar, PopsTheEarliestValidEventAgainstABruteForceReference) {
   constexpr int n = 37;
   EventCalendar c(n);
-  std::vector<Event> reference;                 // scheduled and not popped, stale or not
+  std::vector<Event> reference;                   // scheduled and not popped, stale or not
   std::vector<std::optional<Event>> crossing(n);  // each particle's latest crossing, if not popped
   std::vector<std::uint64_t> counters(n, 0);
   auto stale = [&](const Event& e) {
@@ -746,22 +756,32 @@ TEST(Calendar, PopsTheEarliestValidEventAgainstABruteForceReference) {
     const int a = particle(rng);
     const double time = now + 0.125 * tick(rng);
     switch (action(rng)) {
-      case 0: case 1: case 2: {
+      case 0:
+      case 1:
+      case 2: {
         const int b = particle(rng);
         const EventType type = b == a ? EventType::bottom_wall : EventType::pair_collision;
         c.schedule(time, type, a, b == a ? kNoParticle : b);
         reference.push_back(stamped(time, type, a, b == a ? kNoParticle : b, counters));
         break;
       }
-      case 3: case 4: {
+      case 3:
+      case 4: {
         const double t = tick(rng) == 0 ? kNever : time;
         c.schedule_crossing(t, a);
         crossing[a].reset();
         if (t != kNever) crossing[a] = Event{t, EventType::cell_crossing, a, kNoParticle, counters[a], 0};
         break;
       }
-      case 5: c.renew(a); ++counters[a]; crossing[a].reset(); break;
-      case 6: c.invalidate(a); ++counters[a]; break;
+      case 5:
+        c.renew(a);
+        ++counters[a];
+        crossing[a].reset();
+        break;
+      case 6:
+        c.invalidate(a);
+        ++counters[a];
+        break;
       default: {
         const auto got = c.pop();
         bool empty = false;
@@ -799,13 +819,20 @@ TEST(Calendar, PopsTheEarliestValidEventWhateverTheSpreadOfTimes) {
   // Near ties, a dense cluster at the front, far future and past (before `now`), huge magnitudes.
   auto draw_time = [&]() {
     switch (spread(rng)) {
-      case 0: return now + 1e-3 * std::floor(8.0 * u(rng));
-      case 1: return now + 1e-9 * u(rng);
-      case 2: return now + 1e6 * u(rng);
-      case 3: return now - 10.0 * u(rng);
-      case 4: return 1e300 * u(rng);
-      case 5: return now + 1e3 * u(rng);
-      default: return now + std::pow(10.0, -6.0 + 9.0 * u(rng));  // every bucket width has some beyond its window
+      case 0:
+        return now + 1e-3 * std::floor(8.0 * u(rng));
+      case 1:
+        return now + 1e-9 * u(rng);
+      case 2:
+        return now + 1e6 * u(rng);
+      case 3:
+        return now - 10.0 * u(rng);
+      case 4:
+        return 1e300 * u(rng);
+      case 5:
+        return now + 1e3 * u(rng);
+      default:
+        return now + std::pow(10.0, -6.0 + 9.0 * u(rng));  // every bucket width has some beyond its window
     }
   };
   long pops = 0, popped_before_previous = 0, empty_pops = 0;
@@ -816,18 +843,26 @@ TEST(Calendar, PopsTheEarliestValidEventWhateverTheSpreadOfTimes) {
     const bool advancing = step % 5000 >= 3000;
     const double time = advancing ? now + std::pow(10.0, -6.0 + 9.0 * u(rng)) : draw_time();
     switch (advancing ? (action(rng) < 3 ? 0 : 9) : action(rng)) {
-      case 0: case 1: case 2: case 3: {
+      case 0:
+      case 1:
+      case 2:
+      case 3: {
         const int b = particle(rng);
         const EventType type = b == a ? EventType::top_wall : EventType::pair_collision;
         c.schedule(time, type, a, b == a ? kNoParticle : b);
         valid_events.push_back(stamped(time, type, a, b == a ? kNoParticle : b, counters));
         break;
       }
-      case 4: case 5:
+      case 4:
+      case 5:
         c.schedule_crossing(time, a);
         crossing[a] = Event{time, EventType::cell_crossing, a, kNoParticle, counters[a], 0};
         break;
-      case 6: c.renew(a); ++counters[a]; crossing[a].reset(); break;
+      case 6:
+        c.renew(a);
+        ++counters[a];
+        crossing[a].reset();
+        break;
       default: {
         std::erase_if(valid_events, stale);
         const auto got = c.pop();

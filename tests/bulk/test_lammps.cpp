@@ -26,8 +26,14 @@ json plan_of(const Scene& s, long n, double dt, long steps) {
   p["N"] = n;
   p["box"] = {{0.0, s.base_length}, {0.0, s.base_length}, {s.wall_min() - 1.0, s.top_wall_height + 1.0}};
   p["wall"] = {{"lo", 0.0}, {"amplitude", s.amplitude}, {"period", 1.0 / s.frequency}};
-  p["stages"] = json::array({{{"name", "sample"}, {"sample", true}, {"dt", dt}, {"first_step", 0}, {"steps", steps},
-                              {"start_time", 0.0}, {"wall_origin_time", 0.0}, {"sample_every", 1}}});
+  p["stages"] = json::array({{{"name", "sample"},
+                              {"sample", true},
+                              {"dt", dt},
+                              {"first_step", 0},
+                              {"steps", steps},
+                              {"start_time", 0.0},
+                              {"wall_origin_time", 0.0},
+                              {"sample_every", 1}}});
   return p;
 }
 
@@ -41,8 +47,10 @@ std::string frame_text(const json& plan, long step, double time, const std::vect
   std::ostringstream o;
   o.precision(17);
   if (units) o << "ITEM: UNITS\nlj\n";
-  o << "ITEM: TIME\n" << time << "\nITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << atoms.size()
-    << "\nITEM: BOX BOUNDS pp pp ff\n";
+  o << "ITEM: TIME\n"
+    << time << "\nITEM: TIMESTEP\n"
+    << step << "\nITEM: NUMBER OF ATOMS\n"
+    << atoms.size() << "\nITEM: BOX BOUNDS pp pp ff\n";
   for (const auto& b : plan["box"]) o << b[0].get<double>() << ' ' << b[1].get<double>() << '\n';
   o << "ITEM: ATOMS " << columns << '\n';
   for (const auto& a : atoms)
@@ -113,7 +121,10 @@ TEST(LammpsDump, MalformedDumpsAreRefusedWithFileAndLine) {
   e = read_error("units", real, plan, true);
   EXPECT_NE(e.find(":2: units real"), std::string::npos) << e;
   // Time order.
-  e = read_error("order", frame_text(plan, 1, 1e-3, kTwo) + frame_text(plan, 0, 0.0, kTwo, "id x y z vx vy vz omegax omegay omegaz", false), plan, true);
+  e = read_error(
+      "order",
+      frame_text(plan, 1, 1e-3, kTwo) + frame_text(plan, 0, 0.0, kTwo, "id x y z vx vy vz omegax omegay omegaz", false),
+      plan, true);
   EXPECT_NE(e.find("timestep 0 after 1"), std::string::npos) << e;
   // An atom id outside 1..N.
   std::vector<Atom> bad = kTwo;
@@ -190,9 +201,9 @@ TEST(LammpsContacts, ObliqueCollisionGivesItsRestitutionAndBeta) {
   // on j) changes the slip by J_t (2/m + 2R²/I) = 7 J_t (I = m d²/10); β = 1/2 needs
   // Δv_s = −1.5 ŷ, J_t = −1.5/7 ŷ, Δω_i = Δω_j = (R/I) n̂ × J_t. e_n = 0.9.
   const double J = -1.5 / 7.0, dw = 5.0 * J;
-  const auto log = track(collision_frames({1, 0.5, 0}, {-1, -0.5, 0}, {-0.9, 0.5 + J, 0}, {0.9, -0.5 - J, 0},
-                                          {0, 0, dw}, {0, 0, dw}),
-                         s, 2);
+  const auto log = track(
+      collision_frames({1, 0.5, 0}, {-1, -0.5, 0}, {-0.9, 0.5 + J, 0}, {0.9, -0.5 - J, 0}, {0, 0, dw}, {0, 0, dw}), s,
+      2);
   ASSERT_EQ(log.records.size(), 1u);
   const ContactRecord& r = log.records[0];
   EXPECT_NEAR(r.e_n, 0.9, 1e-12);
@@ -203,9 +214,8 @@ TEST(LammpsContacts, ObliqueCollisionGivesItsRestitutionAndBeta) {
 TEST(LammpsContacts, AThirdSphereTouchingMakesTheContactNotBinary) {
   const Scene s = two_sphere_scene();
   // Sphere 3 rests against sphere 1 (overlapping it) in every frame.
-  const auto log = track(collision_frames({1, 0, 0}, {-1, 0, 0}, {-0.9, 0, 0}, {0.9, 0, 0}, {}, {},
-                                          {{3, {4.01, 5, 50}, {}, {}}}),
-                         s, 3);
+  const auto log = track(
+      collision_frames({1, 0, 0}, {-1, 0, 0}, {-0.9, 0, 0}, {0.9, 0, 0}, {}, {}, {{3, {4.01, 5, 50}, {}, {}}}), s, 3);
   ASSERT_EQ(log.records.size(), 1u);  // the 1–3 contact was open at the first frame: not followed
   EXPECT_FALSE(log.records[0].binary);
 }

@@ -174,7 +174,7 @@ TEST(Sampler, HeightAverageIgnoresCentresOverlappingTheBase) {
   }
   const BedStatistics st = analyse(sampler, s, s.sample_interval, 0.5);
   ASSERT_GT(st.profile[0].count, 0.0);  // the overlapping samples are in the profile ...
-  EXPECT_NEAR(st.K, 1.0, 0.05);          // ... but not in the height average
+  EXPECT_NEAR(st.K, 1.0, 0.05);         // ... but not in the height average
 }
 
 // The paper's classes by β and Θ three ways, on records whose values are known: only binary pair
@@ -187,10 +187,10 @@ TEST(ContactStatistics, PaperClassesByBetaAndThetaThreeWays) {
     r.i = k;
     r.j = k + 1;
     r.beta = betas[k];
-    r.delta_E = -2.0 * (k + 1);          // total loss 2, 4, ..., 20: median 11
+    r.delta_E = -2.0 * (k + 1);            // total loss 2, 4, ..., 20: median 11
     r.delta_E_tangential = 0.5 * (k + 1);  // 0.5 ... 5: median 2.75
-    r.exchange = 0.1 * (k + 1);           // median 0.55
-    r.theta = r.exchange / -r.delta_E;    // 0.05 for every contact
+    r.exchange = 0.1 * (k + 1);            // median 0.55
+    r.theta = r.exchange / -r.delta_E;     // 0.05 for every contact
     records.push_back(r);
   }
   ContactRecord wall = records[0], multi = records[9];

@@ -37,8 +37,7 @@ TEST(SceneTypes, NumbersMustHaveTheKeysType) {
   EXPECT_EQ(refused_name([] { scene_from_json(scene_with("seed", 2.5)); }), "seed");
   EXPECT_EQ(refused_name([] { scene_from_json(scene_with("max_contact_records", 1e30)); }), "max_contact_records");
   EXPECT_EQ(refused_name([] { scene_from_json(scene_with("amplitude", "big")); }), "amplitude");
-  EXPECT_EQ(refused_name([] { scene_from_json(json{{"stages", json::array({{{"sample", 1}}})}}); }),
-            "stages.0.sample");
+  EXPECT_EQ(refused_name([] { scene_from_json(json{{"stages", json::array({{{"sample", 1}}})}}); }), "stages.0.sample");
   EXPECT_EQ(scene_from_json(scene_with("blocks", 12)).blocks, 12);
   EXPECT_EQ(scene_from_json(scene_with("seed", 7)).seed, 7u);
   EXPECT_DOUBLE_EQ(scene_from_json(scene_with("amplitude", 1)).amplitude, 1.0);  // an integer is a number
@@ -81,7 +80,9 @@ TEST(SceneNames, TooSmallABaseNamesTheBaseAndItsRealMinimum) {
     EXPECT_NE(std::string(e.what()).find("3 (d + skin)"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("3.6"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(refused_name([] { validate(scene_from_json(json{{"base_length", 3.6}, {"number_density", 0.5}})); }),
+  EXPECT_EQ(refused_name([] {
+              validate(scene_from_json(json{{"base_length", 3.6}, {"number_density", 0.5}}));
+            }),
             "(accepted)");
   EXPECT_EQ(refused_name([] { validate(scene_from_json(json{{"skin", 0}})); }), "skin");
 }
@@ -102,9 +103,10 @@ TEST(SceneNames, EventEngineRefusesAFrictionItsMapCannotReachGrazingWith) {
             }),
             "law.mu");
   EXPECT_EQ(refused_name([] { validate(scene_from_json(json{{"law", {{"mu", 1e300}}}})); }), "(accepted)");  // soft
-  EXPECT_EQ(refused_name([] {
-              validate(scene_from_json(json{{"engine", "event"}, {"event_map", "verlet"}, {"event_map_steps_per_tc", 2e4}}));
-            }),
-            "event_map_steps_per_tc");
+  EXPECT_EQ(
+      refused_name([] {
+        validate(scene_from_json(json{{"engine", "event"}, {"event_map", "verlet"}, {"event_map_steps_per_tc", 2e4}}));
+      }),
+      "event_map_steps_per_tc");
 }
 }  // namespace

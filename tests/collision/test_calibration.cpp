@@ -161,7 +161,8 @@ TEST(Calibration, ReportsTheOtherKappaBranchesOfTheStickingLimit) {
   RestitutionData d;
   d.angle_deg = angles;
   MeasuredColumn beta{Observable::beta, {}, {}};
-  for (const auto& p : lsd_model(law, ContactKind::wall, angles)) beta.value.push_back(p.beta), beta.error.push_back(0.01);
+  for (const auto& p : lsd_model(law, ContactKind::wall, angles))
+    beta.value.push_back(p.beta), beta.error.push_back(0.01);
   d.columns.push_back(beta);
   CalibrationOptions o;
   o.fit = {LsdParameter::kappa};
@@ -177,12 +178,11 @@ TEST(Calibration, RecoversTheTruthWithinTheReportedErrors) {
   const Truth t;
   std::mt19937_64 rng(11);
   for (bool with_errors : {true, false}) {
-    const auto r = calibrate(synthetic(t, 0.01, &rng, with_errors, true),
-                             [] {
-                               CalibrationOptions o;
-                               o.fit = {LsdParameter::kappa, LsdParameter::mu, LsdParameter::e_n};
-                               return o;
-                             }());
+    const auto r = calibrate(synthetic(t, 0.01, &rng, with_errors, true), [] {
+      CalibrationOptions o;
+      o.fit = {LsdParameter::kappa, LsdParameter::mu, LsdParameter::e_n};
+      return o;
+    }());
     EXPECT_EQ(r.errors_from_residuals, !with_errors);
     for (auto [name, truth] : {std::pair{"kappa", t.kappa}, {"mu", t.mu}, {"e_n", t.e_n}}) {
       const double v = value_of(r, name, &FitParameterValue::value), s = value_of(r, name, &FitParameterValue::stderr_);

@@ -32,8 +32,13 @@ contact::LsdParameters law(double kappa, double mu, double e_n, EndRule rule = E
 
 // The laws of the worked examples, a stiff-spring one and a frictionless one.
 std::vector<contact::LsdParameters> scenes() {
-  return {law(0.75, 0.5, 0.95), law(2.0 / 7, 0.1, 0.95), law(0.75, 10, 0.95), law(2.0 / 7, 0.5, 0.95),
-          law(0.75, 0.5, 0.85, EndRule::force), law(0.95, 1.0, 0.9), law(0.5, 0.0, 0.9)};
+  return {law(0.75, 0.5, 0.95),
+          law(2.0 / 7, 0.1, 0.95),
+          law(0.75, 10, 0.95),
+          law(2.0 / 7, 0.5, 0.95),
+          law(0.75, 0.5, 0.85, EndRule::force),
+          law(0.95, 1.0, 0.9),
+          law(0.5, 0.0, 0.9)};
 }
 
 ImpactSetup setup(const contact::LsdParameters& p, ContactKind kind, double angle) {
@@ -97,8 +102,12 @@ struct VerletCase {
   double steps_per_tc;
 };
 std::vector<VerletCase> verlet_cases() {
-  return {{law(0.75, 10, 0.95), 7.0710678118654755}, {law(0.75, 10, 0.95), 10},  {law(0.75, 0.5, 0.95), 7.0710678118654755},
-          {law(2.0 / 7, 10, 0.95), 10},             {law(2.0 / 7, 0.5, 0.95), 100}, {law(0.75, 0.5, 0.85, EndRule::force), 20}};
+  return {{law(0.75, 10, 0.95), 7.0710678118654755},
+          {law(0.75, 10, 0.95), 10},
+          {law(0.75, 0.5, 0.95), 7.0710678118654755},
+          {law(2.0 / 7, 10, 0.95), 10},
+          {law(2.0 / 7, 0.5, 0.95), 100},
+          {law(0.75, 0.5, 0.85, EndRule::force), 20}};
 }
 
 TEST(CollisionMap, VerletStepCountDependsOnThePhaseNotOnTheAngle) {
@@ -188,8 +197,9 @@ TEST(CollisionMap, VerletMapInterpolationErrorAtRandomAnglesAndPhases) {
       }
       std::sort(err.begin(), err.end());
       const double median = err[err.size() / 2], p99 = err[err.size() * 99 / 100], worst = err.back();
-      std::printf("verlet map kappa %.3f mu %.1f N %.2f %s: |dbeta| median %.1e, 99%% %.1e, max %.1e; max |de_n| %.1e\n",
-                  c.law.kappa, c.law.mu, c.steps_per_tc, std::string(to_string(kind)).c_str(), median, p99, worst, max_e);
+      std::printf(
+          "verlet map kappa %.3f mu %.1f N %.2f %s: |dbeta| median %.1e, 99%% %.1e, max %.1e; max |de_n| %.1e\n",
+          c.law.kappa, c.law.mu, c.steps_per_tc, std::string(to_string(kind)).c_str(), median, p99, worst, max_e);
       // Measured: median ≤ 1e-8, 99% ≤ 6e-4, max ≤ 5.1e-3 (phase_tolerance 1e-2 at interval midpoints).
       EXPECT_LT(median, 1e-6);
       EXPECT_LT(p99, 2e-3);
@@ -209,8 +219,8 @@ TEST(CollisionMap, RegimeInsideEachIntervalIsTheReferenceSolversRegime) {
         const double lo = i == 0 ? 0.0 : b[i - 1], hi = i < b.size() ? b[i] : 89.9999;
         for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
           const double a = std::clamp(lo + f * (hi - lo), lo + 1e-7, hi - 1e-7);
-          SCOPED_TRACE(testing::Message() << "kappa " << p.kappa << " mu " << p.mu << " " << to_string(kind)
-                                          << " angle " << a);
+          SCOPED_TRACE(testing::Message()
+                       << "kappa " << p.kappa << " mu " << p.mu << " " << to_string(kind) << " angle " << a);
           EXPECT_EQ(map.at(kind, a).regime, solve_impact(setup(p, kind, a), {}).regime);
           EXPECT_EQ(s.regime(a), s.regimes()[i]);
         }
@@ -274,7 +284,8 @@ TEST(CollisionMap, CsvAndInMemoryBuildsAgree) {
 TEST(CollisionMap, ProvenanceNamesIntegratorGridLawAndVersion) {
   const auto map = CollisionMap::build(law(0.75, 0.5, 0.95), verlet(20));
   const std::string& s = map.provenance();
-  for (const std::string& part : {std::string("verlet steps_per_tc=20 resolved in the first-touch phase"), std::string("spaced min(0.25 deg, 0.02 (90 deg - gamma))"),
+  for (const std::string& part : {std::string("verlet steps_per_tc=20 resolved in the first-touch phase"),
+                                  std::string("spaced min(0.25 deg, 0.02 (90 deg - gamma))"),
                                   std::string("kappa=0.75 mu=0.5 e_n=0.95 end_rule=overlap"), std::string(kVersion)})
     EXPECT_NE(s.find(part), std::string::npos) << part << " not in: " << s;
 }

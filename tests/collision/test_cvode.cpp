@@ -102,8 +102,8 @@ TEST_P(CvodeGrid, AgreesWithReference) {
             }
   EXPECT_EQ(cases, 1680);
   std::printf("  %s rtol %g over %d cases: max |dbeta| %.3e (%s), max |de_n| %.3e (%s)\n",
-              std::string(to_string(g.integrator)).c_str(), g.rtol, cases, worst_beta, worst_beta_case.c_str(),
-              worst_e, worst_e_case.c_str());
+              std::string(to_string(g.integrator)).c_str(), g.rtol, cases, worst_beta, worst_beta_case.c_str(), worst_e,
+              worst_e_case.c_str());
 }
 
 // BDF at rtol 1e-10 misses 1e-8 by up to 30% in 113 of the 1680 cases, and not because of the
@@ -183,8 +183,9 @@ TEST(Cvode, TangentialDampingAndSpinAgreeWithReference) {
     const ImpactResult r = solve_impact(s, cvode(integrator, 1e-12));
     EXPECT_NEAR(r.beta, ref.beta, 1e-8);
     EXPECT_NEAR(r.e_n, ref.e_n, 1e-8);
-    for (const auto& [a, b] : {std::pair{r.post.v_i, ref.post.v_i}, std::pair{r.post.v_j, ref.post.v_j},
-                               std::pair{r.post.omega_i, ref.post.omega_i}, std::pair{r.post.omega_j, ref.post.omega_j}})
+    for (const auto& [a, b] :
+         {std::pair{r.post.v_i, ref.post.v_i}, std::pair{r.post.v_j, ref.post.v_j},
+          std::pair{r.post.omega_i, ref.post.omega_i}, std::pair{r.post.omega_j, ref.post.omega_j}})
       EXPECT_LT(norm(a - b), 1e-8);
     EXPECT_NEAR(r.energy.delta_total, r.energy.delta_total_formula, 1e-8);
   }
@@ -200,8 +201,8 @@ TEST(Cvode, FrictionlessAndHeadOn) {
       EXPECT_EQ(r.beta, -1.0);  // no tangential force at all
       ASSERT_EQ(r.phases.size(), 1u);
       EXPECT_FALSE(r.phases[0].sliding);
-      const ImpactResult head_on = solve_impact(make_setup(0.75, 0.5, 0.9, 0.0, ContactKind::wall, rule),
-                                                cvode(integrator, 1e-12));
+      const ImpactResult head_on =
+          solve_impact(make_setup(0.75, 0.5, 0.9, 0.0, ContactKind::wall, rule), cvode(integrator, 1e-12));
       EXPECT_NEAR(head_on.e_n, ts.restitution(rule), 1e-9);
       EXPECT_EQ(head_on.post.v_i.y, 0.0);
       EXPECT_EQ(head_on.post.omega_i.z, 0.0);
@@ -240,8 +241,8 @@ TEST(Cvode, FillsTheResult) {
 TEST(Cvode, RejectsBadTolerances) {
   const ImpactSetup s = make_setup(0.75, 0.5, 0.9, 30);
   for (Integrator integrator : {Integrator::cvode_bdf, Integrator::cvode_adams}) {
-    for (double rtol : {0.0, -1e-8, 1e-15, 0.2, std::numeric_limits<double>::quiet_NaN(),
-                        std::numeric_limits<double>::infinity()}) {
+    for (double rtol :
+         {0.0, -1e-8, 1e-15, 0.2, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
       try {
         solve_impact(s, cvode(integrator, rtol));
         ADD_FAILURE() << "rtol " << rtol << " accepted";
@@ -297,8 +298,8 @@ TEST(Verlet, ConvergesAtFirstOrderToReference) {
       const PhaseAverage a = verlet_average(s, n, 16);
       beta_error.push_back(std::abs(a.beta - ref.beta));
       e_error.push_back(std::abs(a.e_n - ref.e_n));
-      std::printf("  verlet kappa %.4f mu %g angle %g N %6g: |d<beta>| %.3e |d<e_n>| %.3e\n", c.kappa, c.mu, c.angle,
-                  n, beta_error.back(), e_error.back());
+      std::printf("  verlet kappa %.4f mu %g angle %g N %6g: |d<beta>| %.3e |d<e_n>| %.3e\n", c.kappa, c.mu, c.angle, n,
+                  beta_error.back(), e_error.back());
     }
     for (std::size_t i = 1; i < steps.size(); ++i) {
       const double p_beta = std::log10(beta_error[i - 1] / beta_error[i]);

@@ -75,10 +75,11 @@ TEST(CvodeLong, ShippedGridAgreesWithReference) {
         if (d_beta > 1e-8 || d_e > 1e-8) {
           ++my_over;
 #pragma omp critical(report)
-          std::printf("  over 1e-8: kappa %.6g mu %g e_n %g angle %g %s: beta %.12f (reference %.12f), e_n %.12f "
-                      "(reference %.12f)\n",
-                      s.law.kappa, s.law.mu, s.law.e_n, s.angle_deg, std::string(contact::to_string(s.contact)).c_str(),
-                      r.beta, ref.beta, r.e_n, ref.e_n);
+          std::printf(
+              "  over 1e-8: kappa %.6g mu %g e_n %g angle %g %s: beta %.12f (reference %.12f), e_n %.12f "
+              "(reference %.12f)\n",
+              s.law.kappa, s.law.mu, s.law.e_n, s.angle_deg, std::string(contact::to_string(s.contact)).c_str(), r.beta,
+              ref.beta, r.e_n, ref.e_n);
         }
       } catch (const std::exception&) {
         ++my_failed;

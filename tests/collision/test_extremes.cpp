@@ -103,7 +103,8 @@ TEST(Extremes, NearGrazingSlides) {
 TEST(Extremes, VerletAboveTheStabilityLimitIsRefused) {
   const auto s = base(1.0);
   const double n_min = verlet_min_steps_per_tc(s);
-  EXPECT_NEAR(n_min, std::sqrt(3.5) * M_PI / 2 / std::sqrt(1 - std::pow(contact::damping_ratio_for_restitution(0.95), 2)),
+  EXPECT_NEAR(n_min,
+              std::sqrt(3.5) * M_PI / 2 / std::sqrt(1 - std::pow(contact::damping_ratio_for_restitution(0.95), 2)),
               1e-9);
   try {
     solve_impact(s, verlet(0.99 * n_min));
@@ -229,7 +230,8 @@ TEST(Extremes, OutcomeIsScaleFreeOverTheWholeDoubleRange) {
     s.law.k_n = k_n;
     const auto r = solve_impact(s, {});
     EXPECT_NEAR(r.beta, ref.beta, 1e-13) << k_n;
-    EXPECT_NEAR(r.contact_duration / ref.contact_duration, std::sqrt(1e8) / std::sqrt(k_n), 1e-13 * std::sqrt(1e8) / std::sqrt(k_n));
+    EXPECT_NEAR(r.contact_duration / ref.contact_duration, std::sqrt(1e8) / std::sqrt(k_n),
+                1e-13 * std::sqrt(1e8) / std::sqrt(k_n));
     for (auto integ : {Integrator::cvode_bdf, Integrator::verlet}) {
       IntegratorSettings is;
       is.integrator = integ;

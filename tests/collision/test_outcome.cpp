@@ -223,10 +223,10 @@ TEST(Outcome, ReproducesTheImpactSolversPostState) {
       s.spin_i = random_vec(rng, 2.0);
       s.spin_j = random_vec(rng, 2.0);
       const ImpactResult r = solve_impact(s, is);
-      const BodyState post = apply_collision(r.pre, Vec3{1, 0, 0}, r.e_n, r.beta, s.contact, s.law.mass,
-                                             s.law.diameter);
-      SCOPED_TRACE(testing::Message() << to_string(is.integrator) << " kappa " << w.kappa << " mu " << w.mu
-                                      << " angle " << w.angle << " " << to_string(w.kind));
+      const BodyState post =
+          apply_collision(r.pre, Vec3{1, 0, 0}, r.e_n, r.beta, s.contact, s.law.mass, s.law.diameter);
+      SCOPED_TRACE(testing::Message() << to_string(is.integrator) << " kappa " << w.kappa << " mu " << w.mu << " angle "
+                                      << w.angle << " " << to_string(w.kind));
       EXPECT_LT(max_abs_diff(post, r.post), 1e-9);
       ++compared;
     }

@@ -10,11 +10,11 @@ namespace {
 using namespace stickslip;
 using namespace stickslip::collision;
 
-ImpactResult run(double kappa, double mu, double e_n, double angle, contact::ContactKind kind = contact::ContactKind::pair,
+ImpactResult run(double kappa, double mu, double e_n, double angle,
+                 contact::ContactKind kind = contact::ContactKind::pair,
                  contact::EndRule rule = contact::EndRule::overlap) {
   return solve_impact(testing_data::make_setup(kappa, mu, e_n, angle, kind, rule), IntegratorSettings{});
 }
-
 
 TEST(Reference, WorkedExamplesOfDesign) {
   using contact::ContactKind;
@@ -65,12 +65,14 @@ TEST(Reference, StickingWithDampingResetsTheSpringWhereTheNormalForceChangesSign
   // −cos(ω_t t_c) ignores that reset (−0.370 against −0.319 for κ = 3/4, e_n = 0.95).
   for (double kappa : {2.0 / 7, 0.75}) {
     const double e = 0.95;
-    const auto ts = contact::timescales([&] {
-      contact::LsdParameters p;
-      p.kappa = kappa;
-      p.e_n = e;
-      return p;
-    }(), contact::ContactKind::pair);
+    const auto ts = contact::timescales(
+        [&] {
+          contact::LsdParameters p;
+          p.kappa = kappa;
+          p.e_n = e;
+          return p;
+        }(),
+        contact::ContactKind::pair);
     const double w_t = ts.omega_t_over_omega_0 * ts.omega_0;
     const double t_star = ts.contact_duration_force, t_c = ts.contact_duration_overlap;
     const auto r = run(kappa, 1e7, e, 10);
@@ -137,8 +139,8 @@ TEST(Reference, ExchangeTermIsTheSpinLinearPartOfTheRotationalChange) {
       const std::string where = std::string(contact::to_string(kind)) + " angle " + std::to_string(angle);
       ASSERT_NEAR(spun.beta, still.beta, 1e-9) << where;
       EXPECT_GT(spun.energy.exchange, 1e-3) << where;
-      EXPECT_NEAR(std::abs(spun.energy.delta_rotational - still.energy.delta_rotational), spun.energy.exchange,
-                  1e-9) << where;
+      EXPECT_NEAR(std::abs(spun.energy.delta_rotational - still.energy.delta_rotational), spun.energy.exchange, 1e-9)
+          << where;
       EXPECT_NEAR(spun.energy.delta_total, spun.energy.delta_total_formula, 1e-10) << where;
       EXPECT_NEAR(still.energy.delta_total, still.energy.delta_total_formula, 1e-10) << where;
     }

@@ -25,24 +25,24 @@ using Damped = LsdLaw<true, true, R>;
 
 double max_abs(const Vec3& a) { return std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}); }
 
-#define EXPECT_VEC_NEAR(a, b, tol)                                  \
-  do {                                                              \
-    const Vec3 va_ = (a), vb_ = (b);                                \
-    EXPECT_LE(max_abs(va_ - vb_), (tol)) << #a " vs " #b;           \
+#define EXPECT_VEC_NEAR(a, b, tol)                        \
+  do {                                                    \
+    const Vec3 va_ = (a), vb_ = (b);                      \
+    EXPECT_LE(max_abs(va_ - vb_), (tol)) << #a " vs " #b; \
   } while (0)
 
-#define EXPECT_VEC_EQ(a, b)                                         \
-  do {                                                              \
-    const Vec3 va_ = (a), vb_ = (b);                                \
-    EXPECT_EQ(va_.x, vb_.x) << #a " vs " #b;                        \
-    EXPECT_EQ(va_.y, vb_.y) << #a " vs " #b;                        \
-    EXPECT_EQ(va_.z, vb_.z) << #a " vs " #b;                        \
+#define EXPECT_VEC_EQ(a, b)                  \
+  do {                                       \
+    const Vec3 va_ = (a), vb_ = (b);         \
+    EXPECT_EQ(va_.x, vb_.x) << #a " vs " #b; \
+    EXPECT_EQ(va_.y, vb_.y) << #a " vs " #b; \
+    EXPECT_EQ(va_.z, vb_.z) << #a " vs " #b; \
   } while (0)
 
 LsdParameters law_parameters(double kappa, double mu, double e_n, EndRule rule, double gamma_t_ratio = 0.0) {
   LsdParameters p;
   p.k_n = 2.0e5;
-  p.mass = 1.7;      // not 1, so that a wrong effective mass shows
+  p.mass = 1.7;  // not 1, so that a wrong effective mass shows
   p.diameter = 0.9;
   p.kappa = kappa;
   p.mu = mu;
@@ -161,8 +161,8 @@ struct ImpactOutcome {
 // One impact at approach speed v_n0 and contact-point slip v_s0 along +y, first touch at t = 0.
 // A wall moves at `wall_velocity`; for a pair the motion is in the centre-of-mass frame.
 template <class Law>
-ImpactOutcome integrate_impact(const LsdParameters& p, ContactKind kind, double steps_per_tc, double v_n0,
-                               double v_s0, Vec3 wall_velocity = {}) {
+ImpactOutcome integrate_impact(const LsdParameters& p, ContactKind kind, double steps_per_tc, double v_n0, double v_s0,
+                               Vec3 wall_velocity = {}) {
   const ContactOde<Law> ode = make_ode<Law>(p, kind);
   const double t_c = timescales(p, kind).contact_duration(Law::end_rule);
   Motion y;
@@ -269,8 +269,7 @@ TEST(FullStick, SlipOscillatesAtTangentialFrequency) {
         t += 1500 * dt;
       }
       EXPECT_NEAR(crossings[0] / period, 0.25, 1e-11);
-      for (size_t n = 1; n < crossings.size(); ++n)
-        EXPECT_NEAR((crossings[n] - crossings[n - 1]) / period, 1.0, 1e-11);
+      for (size_t n = 1; n < crossings.size(); ++n) EXPECT_NEAR((crossings[n] - crossings[n - 1]) / period, 1.0, 1e-11);
       // The direction of the slip is kept and, with e_n = 1 and γ_t = 0, its amplitude:
       // v_s = v_s0 cos(ω_t t) throughout.
       const Vec3 slip_end = contact_kinematics(ode.c, ode.state(y)).slip_velocity;
@@ -467,8 +466,10 @@ TEST(CoulombCap, NeverExceededAndHistoryReproducesCappedForce) {
   const auto expect_mix = [](CapCounts n, bool attractive) {
     EXPECT_GT(n.sliding, 2000);
     EXPECT_GT(n.sticking, 2000);
-    if (attractive) EXPECT_GT(n.attractive, 1000);  // the overlap rule's F_n < 0 states are probed
-    else EXPECT_EQ(n.attractive, 0);
+    if (attractive)
+      EXPECT_GT(n.attractive, 1000);  // the overlap rule's F_n < 0 states are probed
+    else
+      EXPECT_EQ(n.attractive, 0);
   };
   for (ContactKind kind : {ContactKind::pair, ContactKind::wall}) {
     SCOPED_TRACE(to_string(kind));

@@ -217,8 +217,8 @@ TEST(Validation, DefaultsAndBoundaryValuesAreAccepted) {
 }
 
 TEST(Validation, RestitutionOutsideUnitInterval) {
-  for (auto [v, text] : {std::pair{0.0, "0"}, {-0.1, "-0.1"}, {1.0001, "1.0001"}, {kNaN, "nan"}, {kInf, "inf"},
-                         {-kInf, "-inf"}}) {
+  for (auto [v, text] :
+       {std::pair{0.0, "0"}, {-0.1, "-0.1"}, {1.0001, "1.0001"}, {kNaN, "nan"}, {kInf, "inf"}, {-kInf, "-inf"}}) {
     LsdParameters p;
     p.e_n = v;
     SCOPED_TRACE(text);
@@ -262,10 +262,14 @@ TEST(Validation, NonFiniteInEveryField) {
     const char* name;
     double LsdParameters::*member;
   };
-  const Field fields[] = {{"k_n", &LsdParameters::k_n},       {"kappa", &LsdParameters::kappa},
-                          {"e_n", &LsdParameters::e_n},       {"gamma_n", &LsdParameters::gamma_n},
-                          {"gamma_t_ratio", &LsdParameters::gamma_t_ratio}, {"mu", &LsdParameters::mu},
-                          {"mass", &LsdParameters::mass},     {"diameter", &LsdParameters::diameter}};
+  const Field fields[] = {{"k_n", &LsdParameters::k_n},
+                          {"kappa", &LsdParameters::kappa},
+                          {"e_n", &LsdParameters::e_n},
+                          {"gamma_n", &LsdParameters::gamma_n},
+                          {"gamma_t_ratio", &LsdParameters::gamma_t_ratio},
+                          {"mu", &LsdParameters::mu},
+                          {"mass", &LsdParameters::mass},
+                          {"diameter", &LsdParameters::diameter}};
   for (DampingInput input : {DampingInput::restitution, DampingInput::gamma_per_unit_mass}) {
     for (const Field& f : fields) {
       for (auto [v, text] : {std::pair{kNaN, "nan"}, {kInf, "inf"}, {-kInf, "-inf"}}) {
