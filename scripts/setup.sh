@@ -2,7 +2,7 @@
 # Installs the Debian packages stickslip builds against and runs with (OpenMPI, LAMMPS), if any are missing.
 # Idempotent: does nothing (and needs no network) when all are present.
 set -euo pipefail
-packages=(cmake g++ make git
+packages=(cmake g++ make git clang-format  # clang-format: the format check of scripts/test.sh
           libsundials-dev libgsl-dev libbenchmark-dev libgtest-dev
           libcli11-dev nlohmann-json3-dev libfmt-dev libomp-dev python3-matplotlib
           libopenmpi-dev openmpi-bin
