@@ -738,7 +738,7 @@ void EventEngine::read_state(checkpoint_io::Reader& r) {
                       layer_of(cell_[i]), layers_, column_width_, layer_height_, scene_.gravity)
             .direction);
   }
-  calendar_.restore(std::move(events), std::move(counters));
+  calendar_.restore(events, std::move(counters));
 }
 
 }  // namespace stickslip::bulk

@@ -246,7 +246,8 @@ TEST(SweepCli, KeepKeepsContactsAndCheckpointsOfFinishedPoints) {
   ASSERT_EQ(kept.exit_code, 0) << kept.err;
   EXPECT_EQ(json::parse(slurp(w / "kept" / "sweep.json")).at("keep"), "contacts,checkpoint");
   EXPECT_EQ(json::parse(slurp(w / "lean" / "sweep.json")).at("keep"), "none");
-  for (const auto& p : json::parse(slurp(w / "kept" / "sweep.json")).at("points")) {
+  const json record = json::parse(slurp(w / "kept" / "sweep.json"));  // (a range-for over a temporary's member dangles)
+  for (const auto& p : record.at("points")) {
     const fs::path point = w / "kept" / p.at("dir").get<std::string>();
     EXPECT_TRUE(fs::is_regular_file(point / "contacts.csv")) << point;
     EXPECT_TRUE(fs::is_regular_file(point / "checkpoint.bin")) << point;
