@@ -94,7 +94,8 @@ std::string summary_json(const RunRecord& run, const RunInfo& info, const RunSta
   j["scene"] = to_json(s);
   j["code_version"] = info.provenance.version;
   j["command"] = info.provenance.command_line;
-  // NOLINTNEXTLINE(bugprone-suspicious-missing-comma): each note is one sentence written in two literals
+  // Each note is one sentence written in two literals (clang-tidy takes that for a missing comma).
+  // NOLINTBEGIN(bugprone-suspicious-missing-comma)
   j["notes"] = {
       "K = KE_T/KE_R, height averages (1/h) int_0^h over bins with particles, h = bed_height; errors are "
       "standard errors over `blocks` equal blocks of the sampled time",
@@ -108,6 +109,7 @@ std::string summary_json(const RunRecord& run, const RunInfo& info, const RunSta
       "Theta three ways: theta_Q2_ratio_tangential = Q2(E_exch)/Q2(delta_E_tangential), the paper's Fig. 5 "
       "(delta_E_tangential = I/(1+I) (1 - beta^2)/4 |r x G|^2); theta_Q2_ratio_total = Q2(E_exch)/Q2(-delta_E) with "
       "the total loss; theta_q2 = median of the per-contact E_exch/|delta_E|"};
+  // NOLINTEND(bugprone-suspicious-missing-comma)
   if (st.samples == 0)
     j["notes"].push_back(
         "no samples: the sampling stages are shorter than sample_interval (or none samples); "

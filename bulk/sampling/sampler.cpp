@@ -270,9 +270,8 @@ BedStatistics analyse(const Sampler& s, const Scene& scene, double sample_interv
   st.KE_T = all.ke_t;
   st.KE_R = all.ke_r;
   st.K = all.ke_r > 0 ? all.ke_t / all.ke_r : std::nan("");
-  double tot_n = 0, tot_t = 0, tot_r = 0;
+  double tot_t = 0, tot_r = 0;  // totals per block: (particle-samples, KE_T, KE_R)
   for (std::size_t b = 0; b < static_cast<std::size_t>(s.blocks()); ++b) {
-    tot_n += s.totals()[b * 3];
     tot_t += s.totals()[b * 3 + 1];
     tot_r += s.totals()[b * 3 + 2];
   }
