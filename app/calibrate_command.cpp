@@ -39,12 +39,10 @@ std::vector<std::string> split(const std::string& s, char sep) {
 
 // A number as written: 1e-400 and 1e400 are refused as underflowing or overflowing (common/number_text.hpp).
 double parse_number(const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size())
-    throw ParameterError(option, text.empty() ? "\"\"" : text, "a number");
-  require_representable(option, text, v);
-  return v;
+  const std::optional<double> v = whole_number(text);
+  if (!v) throw ParameterError(option, text.empty() ? "\"\"" : text, "a number");
+  require_representable(option, text, *v);
+  return *v;
 }
 
 // "--fix e_n=0.98,gamma_t_ratio=0" and "--bounds kappa=0.5:1,mu=0:1": NAME=VALUE items (the names are

@@ -2,7 +2,6 @@
 #include "app/number_options.hpp"
 
 #include <CLI/CLI.hpp>
-#include <cstdlib>
 
 #include "common/number_text.hpp"
 
@@ -14,10 +13,8 @@ void refuse_unrepresentable_numbers(CLI::App& cmd) {
     const std::string name = option->get_name();
     option->check(CLI::Validator(
         [name](std::string& text) {
-          char* end = nullptr;
-          const double v = std::strtod(text.c_str(), &end);
           // Not a number at all: CLI11's own conversion refuses it.
-          if (!text.empty() && end == text.c_str() + text.size()) require_representable(name, text, v);
+          if (const auto v = whole_number(text)) require_representable(name, text, *v);
           return std::string();
         },
         "", "representable"));

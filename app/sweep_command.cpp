@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,6 +22,7 @@
 #include "app/sweep_ranks.hpp"
 #include "collision/tables/collision_map.hpp"
 #include "common/atomic_file.hpp"
+#include "common/number_text.hpp"
 #include "common/plot.hpp"
 
 namespace stickslip::app {
@@ -80,13 +82,7 @@ std::string setting_key(const std::string& assignment) { return assignment.subst
 // A value short enough for a directory name: numbers to 4 significant digits, other text with
 // every character that is not a letter, digit, '.', '-' or '+' replaced by '-'.
 std::string short_value(const std::string& value) {
-  char* end = nullptr;
-  const double x = std::strtod(value.c_str(), &end);
-  if (end && *end == 0 && end != value.c_str() && std::isfinite(x)) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", x);
-    return buf;
-  }
+  if (const auto x = whole_number(value); x && std::isfinite(*x)) return fmt::format("{:.4g}", *x);
   std::string s = value.substr(0, 24);
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '+') c = '-';

@@ -5,12 +5,22 @@
 // every parser of user numbers: --set and --vary (bulk/scene/scene.cpp), scene files
 // (common/json_number_check.hpp) and the command line's floating-point options (app/number_options.cpp).
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "common/parameter_error.hpp"
 
 namespace stickslip {
+
+// `text` read whole as one number (strtod: leading blanks allowed, nothing after it), or nullopt.
+inline std::optional<double> whole_number(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) return std::nullopt;
+  return v;
+}
 
 // Throws ParameterError(name, text, ...) when `value`, parsed from `text`, is not the number written.
 inline void require_representable(const std::string& name, const std::string& text, double value) {

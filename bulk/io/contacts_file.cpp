@@ -1,4 +1,4 @@
-// contacts.csv of a run (run_files.hpp): one row per recorded contact (write_contact_row).
+// contacts.csv of a run (run_files.hpp): one row per recorded contact (append_contact_row).
 #include <fmt/format.h>
 
 #include <string>

@@ -3,7 +3,6 @@
 #include "common/csv.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -153,13 +152,6 @@ const char* contact_csv_header() {
     return text;
   }();
   return h.c_str();
-}
-
-void write_contact_row(std::FILE* f, const ContactRecord& r) {
-  thread_local csv::Buffer row;
-  row.clear();
-  csv::append_row(row, columns(), r);
-  std::fwrite(row.data(), 1, row.size(), f);
 }
 
 void append_contact_row(std::string& out, const ContactRecord& r) {

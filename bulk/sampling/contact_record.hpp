@@ -6,7 +6,6 @@
 // Frame: n̂ = contact normal at the first step (from i to j; for a wall from the particle to the
 // wall), k̂ = direction of the pre-collision slip velocity. For a wall contact the velocities are
 // relative to the wall at the start and at the end respectively (the wall moves).
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -80,7 +79,6 @@ void set_energies(ContactRecord& rec, const collision::EnergyTerms& e, double sp
 
 // Column order of contacts.csv and one row of it.
 const char* contact_csv_header();
-void write_contact_row(std::FILE* f, const ContactRecord& r);
-void append_contact_row(std::string& out, const ContactRecord& r);  // the same text, appended to `out`
+void append_contact_row(std::string& out, const ContactRecord& r);  // the row and its newline
 
 }  // namespace stickslip::bulk

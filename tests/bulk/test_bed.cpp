@@ -284,7 +284,7 @@ TEST(BedValidation, BinaryPairBetaMatchesTheImpactSolver) {
 namespace stickslip::bulk {
 namespace {
 
-// write_contact_row formats with std::to_chars; the text must be what fprintf's %d, %.9g and %.6f
+// append_contact_row formats with std::to_chars (common/csv.hpp); the text must be what fprintf's %d, %.9g and %.6f
 // give (the format contacts.csv has always had), for ordinary, tiny, huge, signed-zero and
 // non-finite values.
 std::string printf_row(const ContactRecord& r) {
@@ -314,13 +314,8 @@ std::string printf_row(const ContactRecord& r) {
 }
 
 std::string row_of(const ContactRecord& r) {
-  char* buf = nullptr;
-  std::size_t len = 0;
-  std::FILE* f = open_memstream(&buf, &len);
-  write_contact_row(f, r);
-  std::fclose(f);
-  std::string s(buf, len);
-  std::free(buf);
+  std::string s;
+  append_contact_row(s, r);
   return s;
 }
 
